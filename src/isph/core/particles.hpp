@@ -1,0 +1,70 @@
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+#include "isph/core/vec2.hpp"
+
+namespace isph {
+
+enum class Kind : std::uint8_t { fluid = 0, wall = 1, dummy = 2 };
+
+constexpr std::string_view to_string(Kind k) {
+  switch (k) {
+    case Kind::fluid: return "fluid";
+    case Kind::wall: return "wall";
+    case Kind::dummy: return "dummy";
+  }
+  return "?";
+}
+
+// Structure of arrays. Particles are stored by kind: fluid [0, n_fluid),
+// wall [n_fluid, n_fluid + n_wall), dummy after that. Wall and dummy particles never
+// move, so only the fluid range is ever permuted and dummy->wall ownership stays valid.
+struct Particles {
+  std::vector<Vec2> position;
+  std::vector<Vec2> velocity;
+  std::vector<double> pressure;
+  std::vector<double> density;      // latest summation density (Eq. 16)
+  std::vector<double> mass;
+  std::vector<Kind> kind;
+  std::vector<std::uint8_t> free_surface;  // 1 where p = 0 is imposed
+  std::vector<std::uint8_t> active;        // 0 for a fluid particle that left the domain
+  // Boundary data, indexed by particle (unused entries for fluid particles).
+  std::vector<int> owner;           // dummy: the wall particle whose pressure it takes
+  std::vector<int> segment;         // wall/dummy: global wall segment index, -1 for corners
+  std::vector<double> wall_length;  // wall: length of wall it stands for (force integration)
+  std::vector<Vec2> wall_normal;    // wall/dummy: unit normal pointing into the fluid
+  // Per-particle diagnostics at the end of the step.
+  std::vector<double> density_error;        // |rho - rho0| / rho0
+  std::vector<double> velocity_divergence;  // Eq. 18
+
+  std::size_t n_fluid = 0;
+  std::size_t n_wall = 0;
+  std::size_t n_dummy = 0;
+
+  std::size_t size() const { return position.size(); }
+  std::size_t n_rows() const { return n_fluid + n_wall; }  // particles that get equations
+  std::size_t first_wall() const { return n_fluid; }
+  std::size_t first_dummy() const { return n_fluid + n_wall; }
+
+  void resize(std::size_t n) {
+    position.resize(n);
+    velocity.resize(n);
+    pressure.resize(n, 0.0);
+    density.resize(n, 0.0);
+    mass.resize(n, 0.0);
+    kind.resize(n, Kind::fluid);
+    free_surface.resize(n, 0);
+    active.resize(n, 1);
+    owner.resize(n, -1);
+    segment.resize(n, -1);
+    wall_length.resize(n, 0.0);
+    wall_normal.resize(n);
+    density_error.resize(n, 0.0);
+    velocity_divergence.resize(n, 0.0);
+  }
+};
+
+}  // namespace isph

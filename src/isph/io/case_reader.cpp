@@ -1,0 +1,426 @@
+#include "isph/io/case_reader.hpp"
+
+#include <charconv>
+#include <fmt/format.h>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+
+namespace isph {
+
+namespace {
+
+struct Context {
+  std::string file;
+  std::set<std::string> overridden;  // dotted paths set on the command line
+};
+
+std::string where(const Context& ctx, const std::string& key, const toml::node* node) {
+  if (ctx.overridden.count(key)) return fmt::format("{}: --set {}", ctx.file, key);
+  if (node && node->source().begin.line > 0)
+    return fmt::format("{}:{}: {}", ctx.file, node->source().begin.line, key);
+  return fmt::format("{}: {}", ctx.file, key);
+}
+
+[[noreturn]] void fail(const Context& ctx, const std::string& key, const toml::node* node,
+                       const std::string& what) {
+  throw InputError(fmt::format("{}: {}", where(ctx, key, node), what));
+}
+
+// Reads the keys of one table, remembering which were used so unknown ones are reported.
+class TableReader {
+ public:
+  TableReader(const Context& ctx, const toml::table* table, std::string prefix)
+      : ctx_(ctx), table_(table), prefix_(std::move(prefix)) {}
+
+  std::string path(const std::string& key) const {
+    return prefix_.empty() ? key : prefix_ + "." + key;
+  }
+  const toml::node* node(const std::string& key) {
+    used_.insert(key);
+    return table_ ? table_->get(key) : nullptr;
+  }
+
+  double number(const std::string& key, std::optional<double> fallback = std::nullopt) {
+    const toml::node* n = node(key);
+    if (!n) {
+      if (fallback) return *fallback;
+      fail(ctx_, path(key), table_, "required key is missing (a number)");
+    }
+    if (auto v = n->value<double>()) return *v;
+    fail(ctx_, path(key), n, "must be a number");
+  }
+  double positive(const std::string& key, std::optional<double> fallback = std::nullopt) {
+    const double v = number(key, fallback);
+    if (!(v > 0.0)) fail(ctx_, path(key), table_ ? table_->get(key) : nullptr,
+                         fmt::format("must be positive, got {}", v));
+    return v;
+  }
+  double in_range(const std::string& key, double lo, double hi, std::optional<double> fallback) {
+    const double v = number(key, fallback);
+    if (!(v >= lo && v <= hi))
+      fail(ctx_, path(key), table_ ? table_->get(key) : nullptr,
+           fmt::format("must lie in [{}, {}], got {}", lo, hi, v));
+    return v;
+  }
+  long integer(const std::string& key, long fallback) {
+    const toml::node* n = node(key);
+    if (!n) return fallback;
+    if (auto v = n->value_exact<int64_t>()) return static_cast<long>(*v);
+    fail(ctx_, path(key), n, "must be an integer");
+  }
+  bool boolean(const std::string& key, bool fallback) {
+    const toml::node* n = node(key);
+    if (!n) return fallback;
+    if (auto v = n->value_exact<bool>()) return *v;
+    fail(ctx_, path(key), n, "must be true or false");
+  }
+  std::string string(const std::string& key, std::optional<std::string> fallback = std::nullopt) {
+    const toml::node* n = node(key);
+    if (!n) {
+      if (fallback) return *fallback;
+      fail(ctx_, path(key), table_, "required key is missing (a string)");
+    }
+    if (auto v = n->value_exact<std::string>()) return *v;
+    fail(ctx_, path(key), n, "must be a string");
+  }
+  template <class Enum>
+  Enum choice(const std::string& key, const std::map<std::string, Enum>& names, Enum fallback) {
+    const toml::node* n = table_ ? table_->get(key) : nullptr;
+    if (!n) {
+      used_.insert(key);
+      return fallback;
+    }
+    const std::string s = string(key);
+    auto it = names.find(s);
+    if (it != names.end()) return it->second;
+    std::string allowed;
+    for (const auto& [name, value] : names) allowed += (allowed.empty() ? "\"" : ", \"") + name + "\"";
+    fail(ctx_, path(key), n, fmt::format("unknown value \"{}\" (expected one of {})", s, allowed));
+  }
+  Vec2 vec2(const std::string& key, std::optional<Vec2> fallback = std::nullopt) {
+    const toml::node* n = node(key);
+    if (!n) {
+      if (fallback) return *fallback;
+      fail(ctx_, path(key), table_, "required key is missing (a pair [x, y])");
+    }
+    return to_vec2(n, path(key));
+  }
+  Vec2 to_vec2(const toml::node* n, const std::string& p) const {
+    const toml::array* a = n->as_array();
+    if (!a || a->size() != 2 || !a->get(0)->value<double>() || !a->get(1)->value<double>())
+      fail(ctx_, p, n, "must be a pair of numbers [x, y]");
+    return {*a->get(0)->value<double>(), *a->get(1)->value<double>()};
+  }
+  std::vector<Vec2> points(const std::string& key) {
+    const toml::node* n = node(key);
+    if (!n) fail(ctx_, path(key), table_, "required key is missing (a list of [x, y] points)");
+    const toml::array* a = n->as_array();
+    if (!a) fail(ctx_, path(key), n, "must be a list of [x, y] points");
+    std::vector<Vec2> out;
+    for (std::size_t i = 0; i < a->size(); ++i)
+      out.push_back(to_vec2(a->get(i), fmt::format("{}[{}]", path(key), i)));
+    return out;
+  }
+  // Sub-table (absent gives an empty reader).
+  TableReader table(const std::string& key) {
+    const toml::node* n = node(key);
+    if (n && !n->is_table()) fail(ctx_, path(key), n, "must be a table");
+    return TableReader(ctx_, n ? n->as_table() : nullptr, path(key));
+  }
+  // Array of tables: one reader per element.
+  std::vector<TableReader> tables(const std::string& key) {
+    const toml::node* n = node(key);
+    std::vector<TableReader> out;
+    if (!n) return out;
+    const toml::array* a = n->as_array();
+    if (!a) fail(ctx_, path(key), n, fmt::format("must be an array of tables ([[{}]])", key));
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      const toml::node* e = a->get(i);
+      if (!e->is_table()) fail(ctx_, fmt::format("{}[{}]", path(key), i), e, "must be a table");
+      out.emplace_back(ctx_, e->as_table(), fmt::format("{}[{}]", path(key), i));
+    }
+    return out;
+  }
+  const toml::node* self() const { return table_; }
+  const std::string& prefix() const { return prefix_; }
+
+  // Every key present must have been read.
+  void finish() const {
+    if (!table_) return;
+    for (const auto& [k, v] : *table_) {
+      const std::string key(k.str());
+      if (!used_.count(key)) fail(ctx_, path(key), &v, "unknown key");
+    }
+  }
+
+ private:
+  const Context& ctx_;
+  const toml::table* table_;
+  std::string prefix_;
+  std::set<std::string> used_;
+};
+
+bool is_index(const std::string& s, std::size_t& index) {
+  if (s.empty()) return false;
+  auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), index);
+  return ec == std::errc() && ptr == s.data() + s.size();
+}
+
+void apply_override(toml::table& root, const std::string& assignment, Context& ctx) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError(fmt::format("--set {}: expected dotted.key=value", assignment));
+  const std::string key = assignment.substr(0, eq);
+  const std::string text = assignment.substr(eq + 1);
+  std::vector<std::string> parts;
+  std::stringstream ss(key);
+  for (std::string part; std::getline(ss, part, '.');) parts.push_back(part);
+
+  // The value as TOML (number, bool, array, quoted string); otherwise a bare string.
+  std::optional<toml::table> parsed;
+  try {
+    parsed = toml::parse("value = " + text);
+  } catch (const toml::parse_error&) {
+  }
+  toml::table holder;
+  if (parsed && parsed->contains("value")) {
+    holder = *parsed;
+  } else {
+    holder.insert_or_assign("value", text);
+  }
+
+  toml::node* cursor = &root;
+  std::string canonical;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    std::size_t index = 0;
+    if (toml::array* arr = cursor->as_array(); arr && is_index(parts[i], index)) {
+      if (index >= arr->size())
+        throw InputError(fmt::format("--set {}: index {} out of range ({} entries)", key, index,
+                                     arr->size()));
+      cursor = arr->get(index);
+      canonical += fmt::format("[{}]", index);
+      continue;
+    }
+    toml::table* t = cursor->as_table();
+    if (!t) throw InputError(fmt::format("--set {}: '{}' is not a table", key, parts[i]));
+    if (!t->contains(parts[i])) t->insert(parts[i], toml::table{});
+    cursor = t->get(parts[i]);
+    canonical += (canonical.empty() ? "" : ".") + parts[i];
+  }
+  toml::table* t = cursor->as_table();
+  if (!t) throw InputError(fmt::format("--set {}: the parent of '{}' is not a table", key, parts.back()));
+  t->insert_or_assign(parts.back(), *holder.get("value"));
+  canonical += (canonical.empty() ? "" : ".") + parts.back();
+  ctx.overridden.insert(canonical);
+}
+
+}  // namespace
+
+Case read_case(const std::string& path, const std::vector<std::string>& overrides) {
+  Context ctx{path, {}};
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    if (e.source().begin.line == 0)
+      throw InputError(fmt::format("{}: cannot read the case file: {}", path, e.description()));
+    throw InputError(fmt::format("{}:{}:{}: {}", path, e.source().begin.line,
+                                 e.source().begin.column, e.description()));
+  }
+  for (const auto& o : overrides) apply_override(root, o, ctx);
+
+  Case c;
+  c.source_file = path;
+  TableReader top(ctx, &root, "");
+  c.name = top.string("name");
+
+  {
+    TableReader t = top.table("fluid");
+    c.fluid.rest_density = t.positive("rest_density", 1000.0);
+    c.fluid.viscosity = t.number("viscosity", 1e-6);
+    if (c.fluid.viscosity < 0.0) fail(ctx, "fluid.viscosity", t.node("viscosity"), "must not be negative");
+    c.fluid.gravity = t.vec2("gravity", Vec2{0.0, -9.81});
+    t.finish();
+  }
+  {
+    TableReader t = top.table("particles");
+    c.particles.spacing = t.positive("spacing");
+    c.particles.h_over_spacing = t.in_range("h_over_spacing", 0.8, 2.0, 1.3);
+    t.finish();
+  }
+  {
+    TableReader t = top.table("time");
+    c.time.end = t.positive("end");
+    c.time.output_interval = t.number("output_interval", 0.0);
+    if (c.time.output_interval < 0.0)
+      fail(ctx, "time.output_interval", t.node("output_interval"), "must not be negative");
+    c.time.max_steps = t.integer("max_steps", -1);
+    c.time.dt = t.number("dt", 0.0);
+    if (c.time.dt < 0.0) fail(ctx, "time.dt", t.node("dt"), "must not be negative (0 chooses dt)");
+    c.time.cfl = t.in_range("cfl", 1e-4, 1.0, 0.2);
+    c.time.viscous_number = t.positive("viscous_number", 0.125);
+    c.time.body_force_number = t.positive("body_force_number", 0.25);
+    c.time.dt_max = t.positive("dt_max", 1e-3);
+    c.time.dt_min = t.positive("dt_min", 1e-7);
+    t.finish();
+  }
+  {
+    TableReader t = top.table("ppe");
+    c.ppe.source_term = t.choice<SourceTerm>(
+        "source_term",
+        {{"density", SourceTerm::density}, {"divergence", SourceTerm::divergence},
+         {"mixed", SourceTerm::mixed}},
+        SourceTerm::mixed);
+    c.ppe.theta = t.in_range("theta", 0.0, 1.0, 0.03);
+    c.ppe.free_surface_threshold = t.in_range("free_surface_threshold", 0.5, 1.0, 0.99);
+    c.ppe.solver = t.choice<std::string>("solver", {{"bicgstab", "bicgstab"}}, "bicgstab");
+    c.ppe.preconditioner = t.choice<Preconditioner>(
+        "preconditioner", {{"ilut", Preconditioner::ilut}, {"jacobi", Preconditioner::jacobi}},
+        Preconditioner::jacobi);
+    c.ppe.tolerance = t.in_range("tolerance", 1e-14, 1e-1, 1e-8);
+    c.ppe.max_iterations = static_cast<int>(t.integer("max_iterations", 2000));
+    if (c.ppe.max_iterations < 1)
+      fail(ctx, "ppe.max_iterations", t.node("max_iterations"), "must be at least 1");
+    c.ppe.eta_over_h = t.in_range("eta_over_h", 1e-6, 1.0, 0.1);
+    t.finish();
+  }
+  {
+    TableReader t = top.table("boundary");
+    c.boundary.dummy_layers = static_cast<int>(t.integer("dummy_layers", 2));
+    if (c.boundary.dummy_layers < 0 || c.boundary.dummy_layers > 10)
+      fail(ctx, "boundary.dummy_layers", t.node("dummy_layers"), "must lie in [0, 10]");
+    c.boundary.spacing_ratio = t.in_range("spacing_ratio", 0.2, 2.0, 1.0);
+    c.boundary.wall_offset = t.in_range("wall_offset", 0.0, 1.0, 0.5);
+    c.boundary.dummy_pressure = t.choice<DummyPressure>(
+        "dummy_pressure",
+        {{"wall", DummyPressure::wall}, {"hydrostatic", DummyPressure::hydrostatic}},
+        DummyPressure::wall);
+    c.boundary.max_escaped_fraction = t.in_range("max_escaped_fraction", 0.0, 1.0, 0.01);
+    t.finish();
+  }
+  {
+    TableReader t = top.table("stabilisation");
+    c.stabilisation.shifting = t.choice<Shifting>(
+        "shifting", {{"none", Shifting::none}, {"lind2012", Shifting::lind2012}}, Shifting::none);
+    c.stabilisation.shifting_coefficient = t.positive("shifting_coefficient", 2.0);
+    c.stabilisation.shifting_max_fraction = t.in_range("shifting_max_fraction", 0.0, 1.0, 0.2);
+    c.stabilisation.clamp_negative_pressure = t.boolean("clamp_negative_pressure", false);
+    t.finish();
+  }
+  for (auto& t : top.tables("fluid_block")) {
+    FluidBlock b{t.vec2("min"), t.vec2("max")};
+    if (!(b.max.x > b.min.x && b.max.y > b.min.y))
+      fail(ctx, t.prefix(), t.self(), "max must exceed min in x and y");
+    c.fluid_blocks.push_back(b);
+    t.finish();
+  }
+  for (auto& t : top.tables("fluid_polygon")) {
+    FluidPolygon poly{t.points("points")};
+    if (poly.points.size() < 3) fail(ctx, t.path("points"), t.self(), "needs at least 3 points");
+    c.fluid_polygons.push_back(poly);
+    t.finish();
+  }
+  for (auto& t : top.tables("wall")) {
+    WallSpec w;
+    w.name = t.string("name");
+    w.points = t.points("points");
+    if (w.points.size() < 2) fail(ctx, t.path("points"), t.self(), "needs at least 2 points");
+    w.fluid_side = t.choice<FluidSide>("fluid_side",
+                                       {{"left", FluidSide::left}, {"right", FluidSide::right}},
+                                       FluidSide::left);
+    for (const auto& other : c.walls)
+      if (other.name == w.name) fail(ctx, t.path("name"), t.self(), "duplicate wall name");
+    c.walls.push_back(w);
+    t.finish();
+  }
+  for (auto& t : top.tables("probe")) {
+    c.probes.push_back({t.string("name"), t.vec2("position")});
+    t.finish();
+  }
+  for (auto& t : top.tables("force_gauge")) {
+    ForceGaugeSpec g;
+    g.name = t.string("name");
+    g.wall = t.string("wall");
+    g.from = t.vec2("from");
+    g.to = t.vec2("to");
+    g.width = t.positive("width", 1.0);
+    c.force_gauges.push_back(g);
+    t.finish();
+  }
+  top.finish();
+
+  if (c.fluid_blocks.empty() && c.fluid_polygons.empty())
+    fail(ctx, "fluid_block", nullptr, "the case defines no fluid ([[fluid_block]] or [[fluid_polygon]])");
+  if (c.walls.empty()) fail(ctx, "wall", nullptr, "the case defines no wall ([[wall]])");
+  return c;
+}
+
+toml::table case_to_table(const Case& c) {
+  auto pair = [](Vec2 v) { return toml::array{v.x, v.y}; };
+  auto pts = [&](const std::vector<Vec2>& v) {
+    toml::array a;
+    for (Vec2 p : v) a.push_back(pair(p));
+    return a;
+  };
+  toml::table t;
+  t.insert("name", c.name);
+  t.insert("fluid", toml::table{{"rest_density", c.fluid.rest_density},
+                                {"viscosity", c.fluid.viscosity},
+                                {"gravity", pair(c.fluid.gravity)}});
+  t.insert("particles", toml::table{{"spacing", c.particles.spacing},
+                                    {"h_over_spacing", c.particles.h_over_spacing}});
+  t.insert("time", toml::table{{"end", c.time.end},
+                               {"output_interval", c.time.output_interval},
+                               {"max_steps", static_cast<int64_t>(c.time.max_steps)},
+                               {"dt", c.time.dt},
+                               {"cfl", c.time.cfl},
+                               {"viscous_number", c.time.viscous_number},
+                               {"body_force_number", c.time.body_force_number},
+                               {"dt_max", c.time.dt_max},
+                               {"dt_min", c.time.dt_min}});
+  t.insert("ppe", toml::table{{"source_term", to_string(c.ppe.source_term)},
+                              {"theta", c.ppe.theta},
+                              {"density_weight", c.ppe.density_weight()},
+                              {"free_surface_threshold", c.ppe.free_surface_threshold},
+                              {"solver", c.ppe.solver},
+                              {"preconditioner", c.ppe.preconditioner == Preconditioner::ilut
+                                                     ? "ilut"
+                                                     : "jacobi"},
+                              {"tolerance", c.ppe.tolerance},
+                              {"max_iterations", c.ppe.max_iterations},
+                              {"eta_over_h", c.ppe.eta_over_h}});
+  t.insert("boundary",
+           toml::table{{"dummy_layers", c.boundary.dummy_layers},
+                       {"spacing_ratio", c.boundary.spacing_ratio},
+                       {"wall_offset", c.boundary.wall_offset},
+                       {"dummy_pressure", c.boundary.dummy_pressure == DummyPressure::wall
+                                              ? "wall"
+                                              : "hydrostatic"},
+                       {"max_escaped_fraction", c.boundary.max_escaped_fraction}});
+  t.insert("stabilisation",
+           toml::table{{"shifting", c.stabilisation.shifting == Shifting::none ? "none" : "lind2012"},
+                       {"shifting_coefficient", c.stabilisation.shifting_coefficient},
+                       {"shifting_max_fraction", c.stabilisation.shifting_max_fraction},
+                       {"clamp_negative_pressure", c.stabilisation.clamp_negative_pressure}});
+  toml::array blocks, polys, walls, probes, gauges;
+  for (const auto& b : c.fluid_blocks) blocks.push_back(toml::table{{"min", pair(b.min)}, {"max", pair(b.max)}});
+  for (const auto& p : c.fluid_polygons) polys.push_back(toml::table{{"points", pts(p.points)}});
+  for (const auto& w : c.walls)
+    walls.push_back(toml::table{{"name", w.name},
+                                {"points", pts(w.points)},
+                                {"fluid_side", w.fluid_side == FluidSide::left ? "left" : "right"}});
+  for (const auto& p : c.probes) probes.push_back(toml::table{{"name", p.name}, {"position", pair(p.position)}});
+  for (const auto& g : c.force_gauges)
+    gauges.push_back(toml::table{{"name", g.name}, {"wall", g.wall}, {"from", pair(g.from)},
+                                 {"to", pair(g.to)}, {"width", g.width}});
+  if (!blocks.empty()) t.insert("fluid_block", blocks);
+  if (!polys.empty()) t.insert("fluid_polygon", polys);
+  t.insert("wall", walls);
+  if (!probes.empty()) t.insert("probe", probes);
+  if (!gauges.empty()) t.insert("force_gauge", gauges);
+  return t;
+}
+
+}  // namespace isph

@@ -1,0 +1,26 @@
+#pragma once
+// Case files (TOML) -> Case, with every error naming the file, the line and the key.
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#include "isph/cases/case.hpp"
+
+namespace isph {
+
+// Bad input: the message names the file, the line (when known) and the key.
+struct InputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Reads a case file and applies `overrides` ("dotted.key=value"; a value is read as TOML and
+// otherwise taken as a string; a numeric path part indexes an array of tables, e.g.
+// "probe.0.position=[1.6,0.03]"). Unknown keys are errors, so a typo never goes unnoticed.
+Case read_case(const std::string& path, const std::vector<std::string>& overrides = {});
+
+// The case with every default filled in, as a TOML table (for run.json and `isph check`).
+toml::table case_to_table(const Case& c);
+
+}  // namespace isph

@@ -1,0 +1,50 @@
+#pragma once
+#include <numbers>
+
+#include "isph/core/vec2.hpp"
+
+namespace isph {
+
+// Cubic spline kernel of Monaghan (1992) in 2D: normalisation 10/(7 pi h^2), support 2h.
+// A value type: it holds its smoothing length and nothing else.
+class CubicSpline {
+ public:
+  explicit CubicSpline(double smoothing_length)
+      : h_(smoothing_length), sigma_(10.0 / (7.0 * std::numbers::pi * h_ * h_)) {}
+
+  double smoothing_length() const { return h_; }
+  double support() const { return 2.0 * h_; }
+
+  double value(double r) const {
+    const double q = r / h_;
+    if (q < 1.0) return sigma_ * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
+    if (q < 2.0) {
+      const double t = 2.0 - q;
+      return sigma_ * 0.25 * t * t * t;
+    }
+    return 0.0;
+  }
+
+  // dW/dr.
+  double derivative(double r) const {
+    const double q = r / h_;
+    if (q < 1.0) return sigma_ / h_ * (-3.0 * q + 2.25 * q * q);
+    if (q < 2.0) {
+      const double t = 2.0 - q;
+      return -sigma_ / h_ * 0.75 * t * t;
+    }
+    return 0.0;
+  }
+
+  // grad_a W(r_a - r_b) given r_ab = r_a - r_b and r = |r_ab| (zero at r = 0).
+  Vec2 gradient(Vec2 r_ab, double r) const {
+    if (r <= 0.0) return {};
+    return (derivative(r) / r) * r_ab;
+  }
+
+ private:
+  double h_;
+  double sigma_;
+};
+
+}  // namespace isph

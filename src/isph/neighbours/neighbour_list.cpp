@@ -1,0 +1,99 @@
+#include "isph/neighbours/neighbour_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace isph {
+
+void NeighbourList::build(std::span<const Vec2> position, std::span<const std::uint8_t> active,
+                          std::size_t n_rows, double radius) {
+  radius_ = radius;
+  const std::size_t n = position.size();
+  double xmin = std::numeric_limits<double>::max(), ymin = xmin;
+  double xmax = -xmin, ymax = -xmin;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!active[i]) continue;
+    xmin = std::min(xmin, position[i].x);
+    xmax = std::max(xmax, position[i].x);
+    ymin = std::min(ymin, position[i].y);
+    ymax = std::max(ymax, position[i].y);
+  }
+  if (xmin > xmax) xmin = xmax = ymin = ymax = 0.0;
+  const double inv = 1.0 / radius;
+  const int nx = static_cast<int>(std::floor((xmax - xmin) * inv)) + 1;
+  const int ny = static_cast<int>(std::floor((ymax - ymin) * inv)) + 1;
+  const std::size_t n_cells = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
+
+  // Counting sort of particles into cells (stable, so the order is deterministic).
+  particle_cell_.assign(n, -1);
+  cell_start_.assign(n_cells + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!active[i]) continue;
+    const int cx = std::min(nx - 1, static_cast<int>((position[i].x - xmin) * inv));
+    const int cy = std::min(ny - 1, static_cast<int>((position[i].y - ymin) * inv));
+    const int c = cy * nx + cx;
+    particle_cell_[i] = c;
+    ++cell_start_[c + 1];
+  }
+  for (std::size_t c = 0; c < n_cells; ++c) cell_start_[c + 1] += cell_start_[c];
+  cell_particles_.resize(static_cast<std::size_t>(cell_start_[n_cells]));
+  {
+    std::vector<int> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      if (particle_cell_[i] >= 0) cell_particles_[fill[particle_cell_[i]]++] = static_cast<int>(i);
+  }
+
+  const double r2max = radius * radius;
+  auto for_each_candidate = [&](std::size_t a, auto&& visit) {
+    const int c = particle_cell_[a];
+    if (c < 0) return;
+    const int cx = c % nx, cy = c / nx;
+    const Vec2 pa = position[a];
+    for (int y = std::max(0, cy - 1); y <= std::min(ny - 1, cy + 1); ++y)
+      for (int x = std::max(0, cx - 1); x <= std::min(nx - 1, cx + 1); ++x) {
+        const int cell = y * nx + x;
+        for (int k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
+          const int b = cell_particles_[k];
+          if (norm2(pa - position[b]) < r2max) visit(b);
+        }
+      }
+  };
+
+  // Two passes (count, then fill) keep the build parallel and the result independent of
+  // the number of threads.
+  row_count_.assign(n_rows, 0);
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < n_rows; ++a) {
+    int count = 0;
+    for_each_candidate(a, [&](int) { ++count; });
+    row_count_[a] = count;
+  }
+  offsets_.resize(n_rows + 1);
+  offsets_[0] = 0;
+  for (std::size_t a = 0; a < n_rows; ++a) offsets_[a + 1] = offsets_[a] + row_count_[a];
+  indices_.resize(static_cast<std::size_t>(offsets_[n_rows]));
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < n_rows; ++a) {
+    int k = offsets_[a];
+    for_each_candidate(a, [&](int b) { indices_[k++] = b; });
+  }
+}
+
+bool NeighbourCache::ensure(std::span<const Vec2> position, std::span<const std::uint8_t> active,
+                            std::size_t n_rows) {
+  if (valid_ && reference_.size() == position.size()) {
+    const double limit2 = 0.25 * skin_ * skin_;
+    bool moved = false;
+    for (std::size_t i = 0; i < position.size() && !moved; ++i)
+      moved = active[i] && norm2(position[i] - reference_[i]) > limit2;
+    if (!moved) return false;
+  }
+  list_.build(position, active, n_rows, support_ + skin_);
+  reference_.assign(position.begin(), position.end());
+  valid_ = true;
+  ++builds_;
+  return true;
+}
+
+}  // namespace isph

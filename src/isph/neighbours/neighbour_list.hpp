@@ -1,0 +1,62 @@
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "isph/core/vec2.hpp"
+
+namespace isph {
+
+// Neighbour lists in CSR form, built with a cell-linked list (cells of the search radius).
+// Row a (a < n_rows) lists every active particle within `radius` of a, itself included, in a
+// deterministic order. Built with radius = support + skin, one list serves while no particle
+// has moved more than skin/2 since the build (a Verlet list); operators still test r < 2h.
+class NeighbourList {
+ public:
+  void build(std::span<const Vec2> position, std::span<const std::uint8_t> active,
+             std::size_t n_rows, double radius);
+
+  std::span<const int> of(std::size_t a) const {
+    return {indices_.data() + offsets_[a], indices_.data() + offsets_[a + 1]};
+  }
+  std::size_t n_rows() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
+  std::size_t n_entries() const { return indices_.size(); }
+  double radius() const { return radius_; }
+  const std::vector<int>& offsets() const { return offsets_; }
+  const std::vector<int>& indices() const { return indices_; }
+
+ private:
+  double radius_ = 0.0;
+  std::vector<int> offsets_;
+  std::vector<int> indices_;
+  // Cell-linked list scratch, kept between builds to avoid reallocation.
+  std::vector<int> cell_start_;
+  std::vector<int> cell_particles_;
+  std::vector<int> particle_cell_;
+  std::vector<int> row_count_;
+};
+
+// Keeps a Verlet neighbour list valid for the positions it is asked about.
+class NeighbourCache {
+ public:
+  NeighbourCache(double support, double skin) : support_(support), skin_(skin) {}
+
+  // Rebuilds when any particle moved more than skin/2 from where the list was built.
+  // Returns true when it rebuilt.
+  bool ensure(std::span<const Vec2> position, std::span<const std::uint8_t> active,
+              std::size_t n_rows);
+  void invalidate() { valid_ = false; }
+  const NeighbourList& list() const { return list_; }
+  long builds() const { return builds_; }
+
+ private:
+  double support_;
+  double skin_;
+  bool valid_ = false;
+  long builds_ = 0;
+  std::vector<Vec2> reference_;
+  NeighbourList list_;
+};
+
+}  // namespace isph

@@ -1,0 +1,178 @@
+#include "isph/ppe/assembly.hpp"
+
+#include <algorithm>
+#include <numeric>
+
+#include "isph/sph/operators.hpp"
+
+namespace isph {
+
+namespace {
+
+// Rows whose chain of off-diagonal links never reaches a strictly diagonally dominant row
+// (one touching a p = 0 condition) form singular groups. The matrix is nonsingular when
+// every row is chained to such a row (weakly chained diagonal dominance); pin one unknown
+// of each unchained group to p = 0.
+int anchor_detached_groups(PpeSystem& sys, const Eigen::VectorXd& dominance_margin) {
+  SparseMatrix& A = sys.matrix;
+  const int n = static_cast<int>(A.rows());
+  std::vector<std::uint8_t> chained(static_cast<std::size_t>(n), 0);
+  // Reverse adjacency: who links to j.
+  std::vector<int> rstart(static_cast<std::size_t>(n) + 1, 0);
+  for (int i = 0; i < n; ++i)
+    for (SparseMatrix::InnerIterator it(A, i); it; ++it)
+      if (it.col() != i) ++rstart[static_cast<std::size_t>(it.col()) + 1];
+  for (int j = 0; j < n; ++j) rstart[j + 1] += rstart[j];
+  std::vector<int> rlist(static_cast<std::size_t>(rstart[n]));
+  {
+    std::vector<int> fill(rstart.begin(), rstart.end() - 1);
+    for (int i = 0; i < n; ++i)
+      for (SparseMatrix::InnerIterator it(A, i); it; ++it)
+        if (it.col() != i) rlist[fill[it.col()]++] = i;
+  }
+  std::vector<int> queue;
+  auto propagate = [&]() {
+    while (!queue.empty()) {
+      const int j = queue.back();
+      queue.pop_back();
+      for (int k = rstart[j]; k < rstart[j + 1]; ++k)
+        if (!chained[rlist[k]]) {
+          chained[rlist[k]] = 1;
+          queue.push_back(rlist[k]);
+        }
+    }
+  };
+  for (int i = 0; i < n; ++i)
+    if (dominance_margin[i] > 1e-12 * A.coeff(i, i)) {
+      chained[i] = 1;
+      queue.push_back(i);
+    }
+  propagate();
+  int anchored = 0;
+  for (int i = 0; i < n; ++i) {
+    if (chained[i]) continue;
+    // Pin unknown i: its row becomes p_i = 0.
+    for (SparseMatrix::InnerIterator it(A, i); it; ++it) it.valueRef() = it.col() == i ? 1.0 : 0.0;
+    sys.rhs[i] = 0.0;
+    ++anchored;
+    chained[i] = 1;
+    queue.push_back(i);
+    propagate();
+  }
+  return anchored;
+}
+
+}  // namespace
+
+void assemble_ppe(const PpeAssemblyInput& in, PpeSystem& sys) {
+  const Particles& p = in.particles;
+  const NeighbourList& nbr = in.neighbours;
+  const std::size_t n_rows = p.n_rows();
+
+  sys.unknown_of.assign(n_rows, -1);
+  sys.particle_of.clear();
+  for (std::size_t a = 0; a < n_rows; ++a)
+    if (p.active[a] && !p.free_surface[a]) {
+      sys.unknown_of[a] = static_cast<int>(sys.particle_of.size());
+      sys.particle_of.push_back(static_cast<int>(a));
+    }
+  const int n = static_cast<int>(sys.particle_of.size());
+  sys.rhs.resize(n);
+
+  // Upper bound of entries per row: its neighbours plus the diagonal.
+  sys.row_start.resize(static_cast<std::size_t>(n) + 1);
+  sys.row_start[0] = 0;
+  for (int i = 0; i < n; ++i)
+    sys.row_start[i + 1] = sys.row_start[i] + static_cast<int>(nbr.of(sys.particle_of[i]).size()) + 1;
+  sys.row_cols.resize(static_cast<std::size_t>(sys.row_start[n]));
+  sys.row_vals.resize(static_cast<std::size_t>(sys.row_start[n]));
+  std::vector<int> row_nnz(static_cast<std::size_t>(n));
+  Eigen::VectorXd margin(n);
+
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    const int a = sys.particle_of[i];
+    int* cols = sys.row_cols.data() + sys.row_start[i];
+    double* vals = sys.row_vals.data() + sys.row_start[i];
+    int m = 0;
+    double diag = 0.0, rhs = -in.source[static_cast<std::size_t>(a)], offsum = 0.0;
+    const double rho_a = p.density[a];
+    for (int b : nbr.of(static_cast<std::size_t>(a))) {
+      if (b == a) continue;
+      const Vec2 r_ab = p.position[a] - p.position[b];
+      const double r = norm(r_ab);
+      if (r >= in.kernel.support()) continue;
+      const double c = -laplacian_coefficient(in.kernel, r_ab, r, p.mass[b], rho_a, p.density[b],
+                                              in.eta2);
+      int j = b;  // the particle whose pressure p_b is
+      if (p.kind[b] == Kind::dummy) {
+        j = p.owner[b];
+        if (in.dummy_pressure == DummyPressure::hydrostatic)
+          rhs += c * in.rest_density * dot(in.gravity, p.position[j] - p.position[b]);
+      }
+      if (j == a) continue;  // p_a - p_a: no contribution
+      diag += c;
+      const int col = sys.unknown_of[j];
+      if (col < 0) continue;  // p_j = 0
+      cols[m] = col;
+      vals[m] = -c;
+      offsum += c;
+      ++m;
+    }
+    // Sort by column and merge duplicates (several dummies share an owner).
+    // Insertion sort: rows are short.
+    for (int k = 1; k < m; ++k) {
+      const int ck = cols[k];
+      const double vk = vals[k];
+      int l = k - 1;
+      for (; l >= 0 && cols[l] > ck; --l) {
+        cols[l + 1] = cols[l];
+        vals[l + 1] = vals[l];
+      }
+      cols[l + 1] = ck;
+      vals[l + 1] = vk;
+    }
+    int w = 0;
+    for (int k = 0; k < m; ++k) {
+      if (w > 0 && cols[w - 1] == cols[k]) {
+        vals[w - 1] += vals[k];
+      } else {
+        cols[w] = cols[k];
+        vals[w] = vals[k];
+        ++w;
+      }
+    }
+    // Insert the diagonal in order.
+    int pos = 0;
+    while (pos < w && cols[pos] < i) ++pos;
+    for (int k = w; k > pos; --k) {
+      cols[k] = cols[k - 1];
+      vals[k] = vals[k - 1];
+    }
+    cols[pos] = i;
+    vals[pos] = diag > 0.0 ? diag : 1.0;  // an isolated particle: p_a = source-free 0
+    if (diag <= 0.0) rhs = 0.0;
+    row_nnz[static_cast<std::size_t>(i)] = w + 1;
+    sys.rhs[i] = rhs;
+    margin[i] = diag > 0.0 ? diag - offsum : 1.0;
+  }
+
+  SparseMatrix& A = sys.matrix;
+  A.resize(n, n);
+  int nnz = 0;
+  for (int i = 0; i < n; ++i) nnz += row_nnz[static_cast<std::size_t>(i)];
+  A.resizeNonZeros(nnz);
+  int* outer = A.outerIndexPtr();
+  outer[0] = 0;
+  for (int i = 0; i < n; ++i) outer[i + 1] = outer[i] + row_nnz[static_cast<std::size_t>(i)];
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    std::copy_n(sys.row_cols.data() + sys.row_start[i], row_nnz[static_cast<std::size_t>(i)],
+                A.innerIndexPtr() + outer[i]);
+    std::copy_n(sys.row_vals.data() + sys.row_start[i], row_nnz[static_cast<std::size_t>(i)],
+                A.valuePtr() + outer[i]);
+  }
+  sys.anchored = anchor_detached_groups(sys, margin);
+}
+
+}  // namespace isph

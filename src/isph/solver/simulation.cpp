@@ -1,0 +1,346 @@
+#include "isph/solver/simulation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+#include <limits>
+
+#include "isph/cases/builder.hpp"
+#include "isph/solver/stabilisers.hpp"
+#include "isph/sph/operators.hpp"
+
+namespace isph {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+class StageTimer {
+ public:
+  explicit StageTimer(double& into) : into_(into), t0_(Clock::now()) {}
+  ~StageTimer() { into_ += std::chrono::duration<double>(Clock::now() - t0_).count(); }
+  StageTimer(const StageTimer&) = delete;
+  StageTimer& operator=(const StageTimer&) = delete;
+
+ private:
+  double& into_;
+  Clock::time_point t0_;
+};
+
+// Verlet skin of the neighbour lists, in smoothing lengths.
+constexpr double kSkinOverH = 0.3;
+
+}  // namespace
+
+Simulation::Simulation(const Case& c)
+    : case_(c),
+      kernel_(c.smoothing_length()),
+      neighbours_(2.0 * c.smoothing_length(), kSkinOverH * c.smoothing_length()),
+      solver_(make_linear_solver(c.ppe)) {
+  BuiltCase built = build_case(c);
+  p_ = std::move(built.particles);
+  segments_ = std::move(built.segments);
+  fluid_dropped_ = built.fluid_dropped_near_walls;
+  solver_name_ = solver_->name();
+  for (std::size_t i = 0; i < c.probes.size(); ++i)
+    probes_.push_back(probe_weights(c.probes[i], i, p_, segments_, kernel_, c.particles.spacing));
+  for (std::size_t i = 0; i < c.force_gauges.size(); ++i)
+    forces_.push_back(
+        force_weights(c.force_gauges[i], i, p_, segments_, c.walls, c.particles.spacing));
+
+  // The domain: the walls' bounding box with a margin of a few smoothing lengths.
+  domain_lo_ = {std::numeric_limits<double>::max(), std::numeric_limits<double>::max()};
+  domain_hi_ = -domain_lo_;
+  for (Vec2 x : p_.position) {
+    domain_lo_ = {std::min(domain_lo_.x, x.x), std::min(domain_lo_.y, x.y)};
+    domain_hi_ = {std::max(domain_hi_.x, x.x), std::max(domain_hi_.y, x.y)};
+  }
+  const double margin = 4.0 * c.smoothing_length();
+  domain_lo_ -= Vec2{margin, margin};
+  domain_hi_ += Vec2{margin, margin};
+
+  const std::size_t n = p_.size();
+  r_old_.resize(n);
+  u_old_.resize(n);
+  u_star_.resize(n);
+  acc_.resize(n);
+  div_.assign(n, 0.0);
+  source_.assign(n, 0.0);
+
+  // Initial state: densities and free surface on the initial lattice, so snapshots and the
+  // first viscous term see consistent values.
+  neighbours_.ensure(p_.position, p_.active, p_.n_rows());
+  summation_density_and_free_surface();
+  for (std::size_t a = 0; a < p_.n_fluid; ++a)
+    p_.density_error[a] =
+        std::abs(p_.density[a] - c.fluid.rest_density) / c.fluid.rest_density;
+  diag_.front_x = front_x(p_);
+}
+
+double Simulation::time_step() const {
+  const TimeParams& t = case_.time;
+  if (t.dt > 0.0) return t.dt;
+  const double h = kernel_.smoothing_length();
+  double vmax = 0.0;
+  for (std::size_t a = 0; a < p_.n_fluid; ++a)
+    if (p_.active[a]) vmax = std::max(vmax, norm2(p_.velocity[a]));
+  vmax = std::sqrt(vmax);
+  double dt = t.dt_max;
+  if (vmax > 0.0) dt = std::min(dt, t.cfl * h / vmax);
+  if (case_.fluid.viscosity > 0.0) dt = std::min(dt, t.viscous_number * h * h / case_.fluid.viscosity);
+  const double g = norm(case_.fluid.gravity);
+  if (g > 0.0) dt = std::min(dt, t.body_force_number * std::sqrt(h / g));
+  return dt;
+}
+
+// Eqs. 3-5: u* = u_t + (g + nu lap u_t) dt, r* = r_t + u* dt.
+void Simulation::predict(double dt) {
+  {
+    StageTimer timer(times_.neighbours);
+    neighbours_.ensure(p_.position, p_.active, p_.n_rows());
+  }
+  StageTimer timer(times_.correction);
+  const double eta = case_.ppe.eta_over_h * kernel_.smoothing_length();
+  viscous_acceleration(neighbours_.list(), kernel_, {p_.position, p_.mass, p_.density},
+                       p_.velocity, case_.fluid.viscosity, eta * eta,
+                       std::span<Vec2>(acc_.data(), p_.n_fluid));
+  const Vec2 g = case_.fluid.gravity;
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < p_.n_fluid; ++a) {
+    if (!p_.active[a]) continue;
+    u_star_[a] = p_.velocity[a] + dt * (g + acc_[a]);
+    p_.position[a] = r_old_[a] + dt * u_star_[a];
+  }
+}
+
+// Eq. 16 at r*, and the density criterion for the free surface (fluid and wall particles).
+void Simulation::summation_density_and_free_surface() {
+  {
+    StageTimer timer(times_.neighbours);
+    neighbours_.ensure(p_.position, p_.active, p_.n_rows());
+  }
+  StageTimer timer(times_.density);
+  summation_density(neighbours_.list(), kernel_, p_.position, p_.mass,
+                    std::span<double>(p_.density.data(), p_.n_rows()));
+  const double rho0 = case_.fluid.rest_density;
+  for (std::size_t d = p_.first_dummy(); d < p_.size(); ++d) p_.density[d] = rho0;
+  const double limit = case_.ppe.free_surface_threshold * rho0;
+  for (std::size_t a = 0; a < p_.n_rows(); ++a)
+    p_.free_surface[a] = p_.active[a] && p_.density[a] < limit ? 1 : 0;
+}
+
+void Simulation::pressure_source(double dt) {
+  StageTimer timer(times_.density);
+  // Walls and dummies have zero velocity; u* of fluid particles is in u_star_.
+  for (std::size_t a = p_.n_fluid; a < p_.size(); ++a) u_star_[a] = {};
+  velocity_divergence(neighbours_.list(), kernel_, {p_.position, p_.mass, p_.density}, u_star_,
+                      std::span<double>(div_.data(), p_.n_rows()));
+  const double theta = case_.ppe.density_weight();
+  const double rho0 = case_.fluid.rest_density;
+  for (std::size_t a = 0; a < p_.n_rows(); ++a)
+    source_[a] = ppe_source(theta, rho0, p_.density[a], div_[a], dt);
+}
+
+void Simulation::solve_pressure(double dt) {
+  const double eta = case_.ppe.eta_over_h * kernel_.smoothing_length();
+  {
+    StageTimer timer(times_.assembly);
+    assemble_ppe({p_, neighbours_.list(), kernel_, source_, case_.fluid.rest_density, eta * eta,
+                  case_.boundary.dummy_pressure, case_.fluid.gravity},
+                 ppe_);
+  }
+  StageTimer timer(times_.solve);
+  const int n = static_cast<int>(ppe_.particle_of.size());
+  ppe_x_.resize(n);
+  for (int i = 0; i < n; ++i) ppe_x_[i] = p_.pressure[ppe_.particle_of[i]];  // warm start
+  const SolveReport r = solver_->solve(ppe_.matrix, ppe_.rhs, ppe_x_);
+  diag_.ppe_unknowns = n;
+  diag_.ppe_iterations = r.iterations;
+  diag_.ppe_residual = r.residual;
+  diag_.ppe_anchored = ppe_.anchored;
+  diag_.ppe_setup_seconds = r.setup_seconds;
+  diag_.ppe_solve_seconds = r.solve_seconds;
+  if (!r.converged)
+    throw SimulationError(fmt::format(
+        "PPE solve ({}) did not converge at step {} (t = {:.6g} s, dt = {:.3g} s): {} unknowns, "
+        "{} iterations, relative residual {:.3g} > tolerance {:.3g}",
+        solver_name_, diag_.step + 1, diag_.time + dt, dt, n, r.iterations, r.residual,
+        case_.ppe.tolerance));
+
+  for (std::size_t a = 0; a < p_.n_rows(); ++a) {
+    const int i = ppe_.unknown_of[a];
+    double value = i >= 0 ? ppe_x_[i] : 0.0;
+    if (case_.stabilisation.clamp_negative_pressure) value = std::max(0.0, value);
+    p_.pressure[a] = value;
+  }
+  for (std::size_t d = p_.first_dummy(); d < p_.size(); ++d) {
+    const int w = p_.owner[d];
+    p_.pressure[d] = dummy_pressure(case_.boundary.dummy_pressure, p_.pressure[w],
+                                    case_.fluid.rest_density, case_.fluid.gravity,
+                                    p_.position[w], p_.position[d]);
+  }
+}
+
+// Eqs. 6-8: u_{t+1} = u* - dt (1/rho* grad p), r_{t+1} = r_t + (u_t + u_{t+1}) dt / 2.
+void Simulation::correct(double dt) {
+  StageTimer timer(times_.correction);
+  pressure_gradient(neighbours_.list(), kernel_, {p_.position, p_.mass, p_.density},
+                    p_.pressure, std::span<Vec2>(acc_.data(), p_.n_fluid));
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < p_.n_fluid; ++a) {
+    if (!p_.active[a]) continue;
+    p_.velocity[a] = u_star_[a] - dt * acc_[a];
+    p_.position[a] = r_old_[a] + (0.5 * dt) * (u_old_[a] + p_.velocity[a]);
+  }
+}
+
+void Simulation::stabilise(double dt) {
+  const StabilisationParams& s = case_.stabilisation;
+  if (s.shifting == Shifting::none) return;
+  {
+    StageTimer timer(times_.neighbours);
+    neighbours_.ensure(p_.position, p_.active, p_.n_rows());
+  }
+  StageTimer timer(times_.correction);
+  shift_particles(neighbours_.list(), kernel_, p_, s.shifting_coefficient, dt,
+                  s.shifting_max_fraction * case_.particles.spacing, acc_);
+}
+
+// A fluid particle outside the domain box or behind a wall's particle row has left the
+// flow: it is frozen, counted and reported, never silently dropped.
+void Simulation::remove_escaped() {
+  long newly = 0;
+  const double behind = case_.boundary.wall_offset * case_.boundary.spacing_ratio *
+                        case_.particles.spacing;
+  for (std::size_t a = 0; a < p_.n_fluid; ++a) {
+    if (!p_.active[a]) continue;
+    const Vec2 x = p_.position[a];
+    bool out = x.x < domain_lo_.x || x.y < domain_lo_.y || x.x > domain_hi_.x ||
+               x.y > domain_hi_.y || !std::isfinite(x.x) || !std::isfinite(x.y);
+    if (!out && !segments_.empty()) {
+      double best = std::numeric_limits<double>::max();
+      const WallSegment* nearest = nullptr;
+      for (const auto& s : segments_) {
+        const double d = distance_to_segment(s, x);
+        if (d < best) { best = d; nearest = &s; }
+      }
+      out = signed_distance_to_segment(*nearest, x) < -behind - 1e-9;
+    }
+    if (out) {
+      p_.active[a] = 0;
+      p_.velocity[a] = {};
+      p_.pressure[a] = 0.0;
+      p_.free_surface[a] = 0;
+      ++newly;
+    }
+  }
+  if (newly > 0) neighbours_.invalidate();
+  diag_.escaped += newly;
+  const double fraction = static_cast<double>(diag_.escaped) / static_cast<double>(p_.n_fluid);
+  if (fraction > case_.boundary.max_escaped_fraction)
+    throw SimulationError(fmt::format(
+        "{} of {} fluid particles ({:.2f} %) have left the domain by step {} (t = {:.6g} s), more "
+        "than boundary.max_escaped_fraction = {}",
+        diag_.escaped, p_.n_fluid, 100.0 * fraction, diag_.step + 1, diag_.time,
+        case_.boundary.max_escaped_fraction));
+}
+
+// Eqs. 21 and 22 at r_{t+1} over the inner fluid particles (not on the free surface this
+// step), with rho from Eq. 16 and div u from Eq. 18 over all neighbours.
+void Simulation::diagnose(double dt) {
+  {
+    StageTimer timer(times_.neighbours);
+    neighbours_.ensure(p_.position, p_.active, p_.n_rows());
+  }
+  StageTimer timer(times_.diagnostics);
+  const double rho0 = case_.fluid.rest_density;
+  summation_density(neighbours_.list(), kernel_, p_.position, p_.mass,
+                    std::span<double>(p_.density.data(), p_.n_rows()));
+  velocity_divergence(neighbours_.list(), kernel_, {p_.position, p_.mass, p_.density},
+                      p_.velocity, std::span<double>(p_.velocity_divergence.data(), p_.n_fluid));
+  double sum_den = 0.0, sum_div = 0.0, ke = 0.0, vmax2 = 0.0;
+  long inner = 0, surface = 0;
+  for (std::size_t a = 0; a < p_.n_fluid; ++a) {
+    if (!p_.active[a]) continue;
+    p_.density_error[a] = std::abs(p_.density[a] - rho0) / rho0;
+    const double v2 = norm2(p_.velocity[a]);
+    ke += 0.5 * p_.mass[a] * v2;
+    vmax2 = std::max(vmax2, v2);
+    if (p_.free_surface[a]) {
+      ++surface;
+      continue;
+    }
+    sum_den += p_.density_error[a];
+    sum_div += std::abs(p_.velocity_divergence[a]);
+    ++inner;
+  }
+  diag_.dt = dt;
+  diag_.e_den = inner > 0 ? sum_den / static_cast<double>(inner) : 0.0;
+  diag_.e_div = inner > 0 ? sum_div / static_cast<double>(inner) : 0.0;
+  diag_.kinetic_energy = ke;
+  diag_.max_speed = std::sqrt(vmax2);
+  diag_.free_surface = surface;
+  diag_.front_x = front_x(p_);
+  if (!std::isfinite(ke))
+    throw SimulationError(fmt::format("non-finite velocity at step {} (t = {:.6g} s)",
+                                      diag_.step + 1, diag_.time + dt));
+}
+
+void Simulation::step() {
+  const double dt = time_step();
+  if (!(dt >= case_.time.dt_min))
+    throw SimulationError(fmt::format("time step {:.3g} s fell below time.dt_min = {:.3g} s at "
+                                      "step {} (t = {:.6g} s, max speed {:.3g} m/s)",
+                                      dt, case_.time.dt_min, diag_.step + 1, diag_.time,
+                                      diag_.max_speed));
+  std::copy(p_.position.begin(), p_.position.end(), r_old_.begin());
+  std::copy(p_.velocity.begin(), p_.velocity.end(), u_old_.begin());
+  const std::vector<double> pressure_old = p_.pressure;
+  const std::vector<std::uint8_t> active_old = p_.active;
+  const StepDiagnostics diag_old = diag_;
+  try {
+    predict(dt);
+    summation_density_and_free_surface();
+    pressure_source(dt);
+    solve_pressure(dt);
+    correct(dt);
+    stabilise(dt);
+    remove_escaped();
+    diagnose(dt);
+  } catch (...) {
+    // Leave the last good state in place for the writers.
+    std::copy(r_old_.begin(), r_old_.end(), p_.position.begin());
+    std::copy(u_old_.begin(), u_old_.end(), p_.velocity.begin());
+    p_.pressure = pressure_old;
+    p_.active = active_old;
+    diag_ = diag_old;
+    neighbours_.invalidate();
+    throw;
+  }
+  diag_.step += 1;
+  diag_.time += dt;
+}
+
+std::vector<double> Simulation::probe_pressures() const {
+  std::vector<double> out;
+  for (const auto& w : probes_) out.push_back(w.evaluate(p_.pressure));
+  return out;
+}
+
+std::vector<double> Simulation::wall_forces() const {
+  std::vector<double> out;
+  for (const auto& w : forces_) out.push_back(w.evaluate(p_.pressure));
+  return out;
+}
+
+std::string to_string(SourceTerm s) {
+  switch (s) {
+    case SourceTerm::density: return "density";
+    case SourceTerm::divergence: return "divergence";
+    case SourceTerm::mixed: return "mixed";
+  }
+  return "?";
+}
+
+}  // namespace isph

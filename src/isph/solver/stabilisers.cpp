@@ -1,0 +1,34 @@
+#include "isph/solver/stabilisers.hpp"
+
+#include <algorithm>
+
+namespace isph {
+
+void shift_particles(const NeighbourList& nbr, const CubicSpline& kernel, Particles& p,
+                     double coefficient, double dt, double max_shift, std::span<Vec2> shift) {
+  const double h = kernel.smoothing_length();
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < p.n_fluid; ++a) {
+    shift[a] = {};
+    if (!p.active[a]) continue;
+    Vec2 grad_c;
+    for (int b : nbr.of(a)) {
+      const Vec2 r_ab = p.position[a] - p.position[b];
+      grad_c += (p.mass[b] / p.density[b]) * kernel.gradient(r_ab, norm(r_ab));
+    }
+    Vec2 dr = (-coefficient * h * norm(p.velocity[a]) * dt) * grad_c;
+    if (p.free_surface[a]) {
+      const double g = norm(grad_c);
+      if (g > 0.0) {
+        const Vec2 n = (1.0 / g) * grad_c;
+        dr -= dot(dr, n) * n;
+      }
+    }
+    const double len = norm(dr);
+    if (len > max_shift) dr *= max_shift / len;
+    shift[a] = dr;
+  }
+  for (std::size_t a = 0; a < p.n_fluid; ++a) p.position[a] += shift[a];
+}
+
+}  // namespace isph

@@ -1,0 +1,22 @@
+#pragma once
+// Optional stabilisers. None is part of the paper's method; each is off unless the case
+// asks for it, so the paper-faithful scheme is always one setting away.
+#include <span>
+#include <vector>
+
+#include "isph/core/particles.hpp"
+#include "isph/kernel/cubic_spline.hpp"
+#include "isph/neighbours/neighbour_list.hpp"
+
+namespace isph {
+
+// Fickian particle shifting (Xu et al. 2009; Lind et al. 2012):
+//   dr_a = -A h |u_a| dt grad C_a,  grad C_a = sum_b (m_b/rho_b) grad_a W_ab,
+// summed over fluid and boundary particles so that a full wall support shifts nothing. At the
+// free surface only the component tangential to the surface is kept (Lind et al. 2012),
+// and each shift is capped at `max_fraction` of the particle spacing.
+void shift_particles(const NeighbourList& nbr, const CubicSpline& kernel, Particles& p,
+                     double coefficient, double dt, double max_shift,
+                     std::span<Vec2> scratch);
+
+}  // namespace isph
