@@ -73,6 +73,10 @@ struct StabilisationParams {
   double shifting_coefficient = 2.0;        // A in dr = -A h |u| dt grad C (Lind et al. 2012)
   double shifting_max_fraction = 0.2;       // |dr| capped at this fraction of dx
   bool clamp_negative_pressure = false;
+  // Keeps fluid particles at least wall_guard_distance * dx in front of the wall line,
+  // removing the velocity component into the wall (a collision model, as in Lee et al. 2011).
+  bool wall_guard = false;
+  double wall_guard_distance = 0.25;
 };
 
 struct FluidBlock {

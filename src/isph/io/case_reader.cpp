@@ -307,6 +307,8 @@ Case read_case(const std::string& path, const std::vector<std::string>& override
     c.stabilisation.shifting_coefficient = t.positive("shifting_coefficient", 2.0);
     c.stabilisation.shifting_max_fraction = t.in_range("shifting_max_fraction", 0.0, 1.0, 0.2);
     c.stabilisation.clamp_negative_pressure = t.boolean("clamp_negative_pressure", false);
+    c.stabilisation.wall_guard = t.boolean("wall_guard", false);
+    c.stabilisation.wall_guard_distance = t.in_range("wall_guard_distance", 0.0, 0.5, 0.25);
     t.finish();
   }
   for (auto& t : top.tables("fluid_block")) {
@@ -403,7 +405,9 @@ toml::table case_to_table(const Case& c) {
            toml::table{{"shifting", c.stabilisation.shifting == Shifting::none ? "none" : "lind2012"},
                        {"shifting_coefficient", c.stabilisation.shifting_coefficient},
                        {"shifting_max_fraction", c.stabilisation.shifting_max_fraction},
-                       {"clamp_negative_pressure", c.stabilisation.clamp_negative_pressure}});
+                       {"clamp_negative_pressure", c.stabilisation.clamp_negative_pressure},
+                       {"wall_guard", c.stabilisation.wall_guard},
+                       {"wall_guard_distance", c.stabilisation.wall_guard_distance}});
   toml::array blocks, polys, walls, probes, gauges;
   for (const auto& b : c.fluid_blocks) blocks.push_back(toml::table{{"min", pair(b.min)}, {"max", pair(b.max)}});
   for (const auto& p : c.fluid_polygons) polys.push_back(toml::table{{"points", pts(p.points)}});

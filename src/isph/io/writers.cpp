@@ -112,7 +112,7 @@ RunWriter::RunWriter(const fs::path& dir, const Simulation& sim) : dir_(dir) {
   };
   open(diagnostics_, "diagnostics.csv");
   diagnostics_ << "time,step,dt,E_den,E_div,ppe_iterations,ppe_residual,kinetic_energy,front_x,"
-                  "max_speed,ppe_unknowns,ppe_anchored,free_surface,escaped,ppe_setup_s,ppe_solve_s\n";
+                  "max_speed,ppe_unknowns,ppe_anchored,free_surface,escaped,wall_corrections,ppe_setup_s,ppe_solve_s\n";
   const Case& c = sim.config();
   if (!c.probes.empty()) {
     open(probes_, "probes.csv");
@@ -133,7 +133,7 @@ void RunWriter::write_step(const Simulation& sim) {
   diagnostics_ << d.time << ',' << d.step << ',' << d.dt << ',' << d.e_den << ',' << d.e_div << ','
                << d.ppe_iterations << ',' << d.ppe_residual << ',' << d.kinetic_energy << ','
                << d.front_x << ',' << d.max_speed << ',' << d.ppe_unknowns << ','
-               << d.ppe_anchored << ',' << d.free_surface << ',' << d.escaped << ','
+               << d.ppe_anchored << ',' << d.free_surface << ',' << d.escaped << ',' << d.wall_corrections << ','
                << d.ppe_setup_seconds << ',' << d.ppe_solve_seconds << '\n';
   if (probes_.is_open()) {
     probes_ << d.time;

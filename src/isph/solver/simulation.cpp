@@ -208,14 +208,17 @@ void Simulation::stabilise(double dt) {
 }
 
 // A fluid particle outside the domain box or behind a wall's particle row has left the
-// flow: it is frozen, counted and reported, never silently dropped.
-void Simulation::remove_escaped() {
-  long newly = 0;
+// flow: it is frozen, counted and reported, never silently dropped. With the wall guard on,
+// a particle closer to a wall line than the guard distance is put back to it first.
+void Simulation::enforce_walls() {
+  long newly = 0, corrected = 0;
   const double behind = case_.boundary.wall_offset * case_.boundary.spacing_ratio *
                         case_.particles.spacing;
+  const bool guard = case_.stabilisation.wall_guard;
+  const double guard_distance = case_.stabilisation.wall_guard_distance * case_.particles.spacing;
   for (std::size_t a = 0; a < p_.n_fluid; ++a) {
     if (!p_.active[a]) continue;
-    const Vec2 x = p_.position[a];
+    Vec2& x = p_.position[a];
     bool out = x.x < domain_lo_.x || x.y < domain_lo_.y || x.x > domain_hi_.x ||
                x.y > domain_hi_.y || !std::isfinite(x.x) || !std::isfinite(x.y);
     if (!out && !segments_.empty()) {
@@ -225,7 +228,17 @@ void Simulation::remove_escaped() {
         const double d = distance_to_segment(s, x);
         if (d < best) { best = d; nearest = &s; }
       }
-      out = signed_distance_to_segment(*nearest, x) < -behind - 1e-9;
+      const double sd = signed_distance_to_segment(*nearest, x);
+      if (guard && sd < guard_distance && sd > -behind - guard_distance) {
+        const Vec2 n = nearest->fluid_normal;
+        x += (guard_distance - sd) * n;
+        Vec2& u = p_.velocity[a];
+        const double un = dot(u, n);
+        if (un < 0.0) u -= un * n;
+        ++corrected;
+      } else {
+        out = sd < -behind - 1e-9;
+      }
     }
     if (out) {
       p_.active[a] = 0;
@@ -237,6 +250,7 @@ void Simulation::remove_escaped() {
   }
   if (newly > 0) neighbours_.invalidate();
   diag_.escaped += newly;
+  diag_.wall_corrections = corrected;
   const double fraction = static_cast<double>(diag_.escaped) / static_cast<double>(p_.n_fluid);
   if (fraction > case_.boundary.max_escaped_fraction)
     throw SimulationError(fmt::format(
@@ -306,7 +320,7 @@ void Simulation::step() {
     solve_pressure(dt);
     correct(dt);
     stabilise(dt);
-    remove_escaped();
+    enforce_walls();
     diagnose(dt);
   } catch (...) {
     // Leave the last good state in place for the writers.

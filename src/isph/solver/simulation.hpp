@@ -37,6 +37,7 @@ struct StepDiagnostics {
   double max_speed = 0.0;
   long free_surface = 0;        // fluid particles with p = 0
   long escaped = 0;             // fluid particles that left the domain (total)
+  long wall_corrections = 0;    // particles the wall guard put back this step
   double ppe_setup_seconds = 0.0;
   double ppe_solve_seconds = 0.0;
 };
@@ -78,7 +79,7 @@ class Simulation {
   void solve_pressure(double dt);
   void correct(double dt);
   void stabilise(double dt);
-  void remove_escaped();
+  void enforce_walls();
   void diagnose(double dt);
 
   Case case_;

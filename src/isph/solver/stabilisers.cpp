@@ -12,12 +12,16 @@ void shift_particles(const NeighbourList& nbr, const CubicSpline& kernel, Partic
     shift[a] = {};
     if (!p.active[a]) continue;
     Vec2 grad_c;
+    bool near_surface = p.free_surface[a] != 0;
     for (int b : nbr.of(a)) {
       const Vec2 r_ab = p.position[a] - p.position[b];
-      grad_c += (p.mass[b] / p.density[b]) * kernel.gradient(r_ab, norm(r_ab));
+      const double r = norm(r_ab);
+      if (r >= kernel.support()) continue;
+      grad_c += (p.mass[b] / p.density[b]) * kernel.gradient(r_ab, r);
+      near_surface = near_surface || (p.free_surface[b] && p.kind[b] == Kind::fluid);
     }
     Vec2 dr = (-coefficient * h * norm(p.velocity[a]) * dt) * grad_c;
-    if (p.free_surface[a]) {
+    if (near_surface) {
       const double g = norm(grad_c);
       if (g > 0.0) {
         const Vec2 n = (1.0 / g) * grad_c;

@@ -12,8 +12,9 @@ namespace isph {
 
 // Fickian particle shifting (Xu et al. 2009; Lind et al. 2012):
 //   dr_a = -A h |u_a| dt grad C_a,  grad C_a = sum_b (m_b/rho_b) grad_a W_ab,
-// summed over fluid and boundary particles so that a full wall support shifts nothing. At the
-// free surface only the component tangential to the surface is kept (Lind et al. 2012),
+// summed over fluid and boundary particles so that a full wall support shifts nothing. In the
+// surface zone (free-surface particles and their fluid neighbours) only the component
+// tangential to the surface is kept (Lind et al. 2012),
 // and each shift is capped at `max_fraction` of the particle spacing.
 void shift_particles(const NeighbourList& nbr, const CubicSpline& kernel, Particles& p,
                      double coefficient, double dt, double max_shift,
