@@ -174,9 +174,9 @@ def plot_probes(runs, style, out, normalise_h):
             if normalise_h:
                 ax.plot(t * math.sqrt(r.gravity / normalise_h),
                         p / (r.rest_density * r.gravity * normalise_h),
-                        lw=0.8, label=r.label, **s)
+                        lw=0.8, alpha=0.85, label=r.label, **s)
             else:
-                ax.plot(t, p / 1000.0, lw=0.8, label=r.label, **s)
+                ax.plot(t, p / 1000.0, lw=0.8, alpha=0.85, label=r.label, **s)
         if normalise_h:
             ax.set_xlabel(f"t (g/H)$^{{1/2}}$   (H = {normalise_h:g} m)")
             ax.set_ylabel("p / (ρ g H)")

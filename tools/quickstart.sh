@@ -6,7 +6,7 @@
 #
 # Results go to DIR/<source_term>/ (default DIR: results/lee), plots to DIR/plots/. Every
 # --set is passed to all three runs, e.g. `--set particles.spacing=0.02 --set time.end=0.5`
-# for a coarse run of about a minute. Exit code: 0 when all three runs completed, 3 when a
+# for a coarse run of under half a minute. Exit code: 0 when all three runs completed, 3 when a
 # run failed (the others, and the failed one up to its last good state, are still plotted),
 # 2 for bad input, 1 for anything else.
 set -euo pipefail
