@@ -87,9 +87,12 @@ int main(int argc, char** argv) {
   } catch (const isph::InputError& e) {
     std::fprintf(stderr, "isph: bad input: %s\n", e.what());
     return kExitBadInput;
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::fprintf(stderr, "isph: bad input: %s\n", e.what());
+    return kExitBadInput;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "isph: error: %s\n", e.what());
-    return kExitFailed;
+    std::fprintf(stderr, "isph: internal error: %s\n", e.what());
+    return 1;
   }
   return 0;
 }

@@ -59,7 +59,7 @@ struct PpeParams {
 };
 
 struct BoundaryParams {
-  int dummy_layers = 3;         // layers behind the wall particles
+  int dummy_layers = 2;         // layers behind the wall particles
   double spacing_ratio = 1.0;   // boundary spacing / fluid spacing
   double wall_offset = 0.5;     // wall particles this many boundary spacings behind the wall line
   DummyPressure dummy_pressure = DummyPressure::wall;

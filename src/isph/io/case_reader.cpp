@@ -384,7 +384,6 @@ toml::table case_to_table(const Case& c) {
                                {"dt_min", c.time.dt_min}});
   t.insert("ppe", toml::table{{"source_term", to_string(c.ppe.source_term)},
                               {"theta", c.ppe.theta},
-                              {"density_weight", c.ppe.density_weight()},
                               {"free_surface_threshold", c.ppe.free_surface_threshold},
                               {"solver", c.ppe.solver},
                               {"preconditioner", c.ppe.preconditioner == Preconditioner::ilut

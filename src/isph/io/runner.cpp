@@ -40,6 +40,7 @@ std::string run_json(const Simulation& sim, const RunSummary& s, double output_s
                                        {"escaped", static_cast<int64_t>(sim.diagnostics().escaped)},
                                        {"fluid_dropped_near_walls",
                                         static_cast<int64_t>(sim.fluid_dropped_near_walls())}});
+  root.insert("ppe_density_weight", sim.config().ppe.density_weight());
   root.insert("steps", static_cast<int64_t>(s.steps));
   root.insert("simulated_time", s.simulated_time);
   root.insert("wall_clock_seconds", s.wall_seconds);
@@ -50,7 +51,7 @@ std::string run_json(const Simulation& sim, const RunSummary& s, double output_s
                                            {"density_and_free_surface", t.density},
                                            {"assembly", t.assembly},
                                            {"solve", t.solve},
-                                           {"correction", t.correction},
+                                           {"predict_and_correct", t.correction},
                                            {"diagnostics", t.diagnostics},
                                            {"output", output_seconds}});
   std::ostringstream out;

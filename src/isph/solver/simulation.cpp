@@ -310,8 +310,13 @@ void Simulation::step() {
                                       diag_.max_speed));
   std::copy(p_.position.begin(), p_.position.end(), r_old_.begin());
   std::copy(p_.velocity.begin(), p_.velocity.end(), u_old_.begin());
-  const std::vector<double> pressure_old = p_.pressure;
-  const std::vector<std::uint8_t> active_old = p_.active;
+  // Everything a step changes besides positions and velocities, to restore on failure.
+  backup_.pressure = p_.pressure;
+  backup_.density = p_.density;
+  backup_.free_surface = p_.free_surface;
+  backup_.active = p_.active;
+  backup_.density_error = p_.density_error;
+  backup_.velocity_divergence = p_.velocity_divergence;
   const StepDiagnostics diag_old = diag_;
   try {
     predict(dt);
@@ -326,8 +331,12 @@ void Simulation::step() {
     // Leave the last good state in place for the writers.
     std::copy(r_old_.begin(), r_old_.end(), p_.position.begin());
     std::copy(u_old_.begin(), u_old_.end(), p_.velocity.begin());
-    p_.pressure = pressure_old;
-    p_.active = active_old;
+    p_.pressure.swap(backup_.pressure);
+    p_.density.swap(backup_.density);
+    p_.free_surface.swap(backup_.free_surface);
+    p_.active.swap(backup_.active);
+    p_.density_error.swap(backup_.density_error);
+    p_.velocity_divergence.swap(backup_.velocity_divergence);
     diag_ = diag_old;
     neighbours_.invalidate();
     throw;

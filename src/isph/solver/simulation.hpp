@@ -101,6 +101,7 @@ class Simulation {
   std::vector<double> div_, source_;
   StepDiagnostics diag_;
   StageTimes times_;
+  Particles backup_;  // per-particle state at the start of the step
 };
 
 }  // namespace isph
