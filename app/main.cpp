@@ -22,7 +22,15 @@ isph::Case load(const std::string& file, const std::vector<std::string>& sets) {
   try {
     isph::Simulation probe(c);
   } catch (const isph::GeometryError& e) {
-    throw isph::InputError(fmt::format("{}: {}: {}", file, e.key, e.what()));
+    // The builder knows the key ("fluid_block[0]"), not the line: look it up in the file.
+    std::string where = file;
+    try {
+      const toml::table root = toml::parse_file(file);
+      if (const toml::node* n = root.at_path(e.key).node(); n && n->source().begin.line > 0)
+        where = fmt::format("{}:{}", file, n->source().begin.line);
+    } catch (const toml::parse_error&) {
+    }
+    throw isph::InputError(fmt::format("{}: {}: {}", where, e.key, e.what()));
   }
   return c;
 }
