@@ -1,0 +1,190 @@
+// SPH operators of Eqs. 16-20 against analytic fields on a lattice, interior particles only.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "isph/sph/operators.hpp"
+
+namespace {
+
+using isph::CubicSpline;
+using isph::Vec2;
+
+// A square lattice of n x n particles at spacing dx, offset from the origin so no field is
+// accidentally symmetric about it. Masses as builder.cpp calibrates them: m = rho0 / (sum of
+// W over the infinite lattice), so an interior particle sums to exactly rho0; every density
+// is rho0.
+struct Lattice {
+  static constexpr double rho0 = 1000.0;
+  double dx = 0.01;
+  int n = 24;
+  CubicSpline kernel{1.3 * 0.01};
+  Vec2 origin{0.37, -0.21};
+  std::vector<Vec2> x;
+  std::vector<double> mass, density;
+  std::vector<std::size_t> interior;  // particles more than 2h from the lattice edge
+  isph::NeighbourList nbr;
+
+  Lattice() {
+    double lattice_sum = 0.0;
+    const int m = static_cast<int>(std::ceil(kernel.support() / dx)) + 1;
+    for (int i = -m; i <= m; ++i)
+      for (int j = -m; j <= m; ++j) lattice_sum += kernel.value(dx * std::hypot(i, j));
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        x.push_back(origin + Vec2{i * dx, j * dx});
+        const double edge = dx * std::min({i, j, n - 1 - i, n - 1 - j});
+        if (edge > kernel.support()) interior.push_back(x.size() - 1);
+      }
+    mass.assign(x.size(), rho0 / lattice_sum);
+    density.assign(x.size(), rho0);
+    std::vector<std::uint8_t> active(x.size(), 1);
+    // Radius with a Verlet skin, as Simulation builds it: operators must ignore r >= 2h.
+    nbr.build(x, active, x.size(), kernel.support() + 0.3 * kernel.smoothing_length());
+  }
+  isph::SphFields fields() const { return {x, mass, density}; }
+  // (1 + eps): the xx entry of sum_b (m_b/rho0) (r_b - r_a) (x) grad_a W_ab over the
+  // infinite lattice, computed from the kernel alone (not through the neighbour list).
+  double first_moment() const {
+    double mxx = 0;
+    const int m = static_cast<int>(std::ceil(kernel.support() / dx)) + 1;
+    for (int i = -m; i <= m; ++i)
+      for (int j = -m; j <= m; ++j) {
+        const Vec2 r_ab{-i * dx, -j * dx};
+        mxx += mass[0] / rho0 * (-r_ab.x) * kernel.gradient(r_ab, isph::norm(r_ab)).x;
+      }
+    return mxx;
+  }
+};
+
+TEST(SphOperators, LatticeSetup) {
+  const Lattice L;
+  // 24 x 24 with 2h = 2.6 dx: interior indices 3..20 in each direction, 18 x 18 particles.
+  EXPECT_EQ(L.interior.size(), 18u * 18u);
+  // The calibration: interior summation density is rho0 to rounding (Eq. 16).
+  std::vector<double> rho(L.x.size());
+  isph::summation_density(L.nbr, L.kernel, L.x, L.mass, rho);
+  // Tolerance 1e-9 kg/m^3 (1e-12 relative): rounding of a sum of ~20 terms.
+  for (std::size_t a : L.interior) EXPECT_NEAR(rho[a], Lattice::rho0, 1e-9) << a;
+}
+
+// Why the gradient and divergence are compared with two tolerances:
+// Eq. 17 in its symmetric form gives, for p = p0 + G.r and uniform rho,
+//   (m/rho^2) [2 p_a sum_b grad W_ab + sum_b G.(r_b - r_a) grad W_ab].
+// On a full interior lattice sum_b grad W_ab = 0 by symmetry, so the constant p0 drops out
+// (near the edge it does not: see EdgeParticlesAreNotExact). The second sum is M G / rho with
+// the discrete first moment M = sum_b (m_b/rho_b)(r_b - r_a) (x) grad W_ab = (1 + eps) I.
+// The lattice does not make M exactly I: for kappa = 1.3 with the mass calibrated so that
+// sum m W = rho0, eps = +0.0106 (measured here: first_moment() = 1.010596752). So the interior
+// result is exactly (1 + eps) G / rho (checked to 1e-9, measured 2.3e-12: rounding in the
+// cancellation of p0 = 2e4 Pa), and it matches the analytic G / rho only to eps (tolerance
+// 1.5e-2 for a measured 1.06e-2). The same moment sets the error of Eq. 18.
+constexpr double kFirstMomentTolerance = 1.5e-2;
+constexpr double kRoundingTolerance = 1e-9;
+
+TEST(SphOperators, LatticeFirstMomentIsCloseToIdentity) {
+  const Lattice L;
+  // The bias quoted above; if the kernel or the mass calibration changes, the tolerances
+  // of the gradient and divergence tests must be revisited.
+  EXPECT_NEAR(L.first_moment(), 1.0106, 1e-3);
+}
+
+TEST(SphOperators, PressureGradientOfLinearField) {
+  const Lattice L;
+  const Vec2 G{300.0, -9810.0};  // Pa/m
+  const double p0 = 2.0e4;       // a large constant part: Eq. 17 must cancel it
+  std::vector<double> p(L.x.size());
+  for (std::size_t a = 0; a < L.x.size(); ++a) p[a] = p0 + dot(G, L.x[a]);
+  std::vector<Vec2> out(L.x.size());
+  isph::pressure_gradient(L.nbr, L.kernel, L.fields(), p, out);
+  const Vec2 exact = (1.0 / Lattice::rho0) * G;
+  const Vec2 lattice = L.first_moment() * exact;
+  double worst_exact = 0.0, worst_lattice = 0.0;
+  for (std::size_t a : L.interior) {
+    worst_exact = std::max(worst_exact, isph::norm(out[a] - exact) / isph::norm(exact));
+    worst_lattice = std::max(worst_lattice, isph::norm(out[a] - lattice) / isph::norm(exact));
+  }
+  EXPECT_LT(worst_exact, kFirstMomentTolerance);
+  EXPECT_LT(worst_lattice, kRoundingTolerance);
+}
+
+TEST(SphOperators, PressureGradientEdgeParticlesAreNotExact) {
+  // Why only interior particles are checked: at the lattice corner sum_b grad W_ab != 0 and
+  // the 2 p_a term of Eq. 17 dominates (measured error 219 times |G|/rho at particle 0).
+  const Lattice L;
+  const Vec2 G{300.0, -9810.0};
+  std::vector<double> p(L.x.size());
+  for (std::size_t a = 0; a < L.x.size(); ++a) p[a] = 2.0e4 + dot(G, L.x[a]);
+  std::vector<Vec2> out(L.x.size());
+  isph::pressure_gradient(L.nbr, L.kernel, L.fields(), p, out);
+  const Vec2 exact = (1.0 / Lattice::rho0) * G;
+  EXPECT_GT(isph::norm(out[0] - exact) / isph::norm(exact), 10.0);
+}
+
+TEST(SphOperators, VelocityDivergenceOfLinearField) {
+  const Lattice L;
+  // u = u0 + J r with div u = J_xx + J_yy = 3 - 1.5 = 1.5 1/s, plus rotation and shear that
+  // must not contribute.
+  const double Jxx = 3.0, Jxy = 2.0, Jyx = -0.7, Jyy = -1.5;
+  std::vector<Vec2> u(L.x.size());
+  for (std::size_t a = 0; a < L.x.size(); ++a) {
+    const Vec2 r = L.x[a];
+    u[a] = Vec2{0.4 + Jxx * r.x + Jxy * r.y, -1.1 + Jyx * r.x + Jyy * r.y};
+  }
+  std::vector<double> out(L.x.size());
+  isph::velocity_divergence(L.nbr, L.kernel, L.fields(), u, out);
+  const double exact = Jxx + Jyy;
+  double worst_exact = 0.0, worst_lattice = 0.0;
+  for (std::size_t a : L.interior) {
+    worst_exact = std::max(worst_exact, std::abs(out[a] - exact) / exact);
+    worst_lattice = std::max(worst_lattice, std::abs(out[a] - L.first_moment() * exact) / exact);
+  }
+  // Measured: 1.06e-2 against the exact value (the first-moment bias), rounding against
+  // (1 + eps) div u.
+  EXPECT_LT(worst_exact, kFirstMomentTolerance);
+  EXPECT_LT(worst_lattice, kRoundingTolerance);
+}
+
+// The Laplacian of Eq. 19 and the viscous term of Eq. 20 reproduce the Laplacian of a
+// quadratic field to 1.05e-4 relative on the interior (measured, the same value at every
+// interior particle: the lattice's second moment with eta = 0.1 h shifting |r|^2 to
+// |r|^2 + eta^2). The tolerance 5e-4 leaves room for rounding yet fails on any wrong factor
+// (a factor 8 vs 4, eta or rho_a + rho_b mistakes are errors of order 1e-2 to 1).
+constexpr double kLaplacianTolerance = 5e-4;
+
+TEST(SphOperators, PressureLaplacianOfQuadraticField) {
+  const Lattice L;
+  // p = x^2 + y^2 about an origin away from the lattice: the linear part must cancel.
+  std::vector<double> p(L.x.size());
+  for (std::size_t a = 0; a < L.x.size(); ++a) p[a] = L.x[a].x * L.x[a].x + L.x[a].y * L.x[a].y;
+  const double eta = 0.1 * L.kernel.smoothing_length();
+  std::vector<double> out(L.x.size());
+  isph::pressure_laplacian(L.nbr, L.kernel, L.fields(), p, eta * eta, out);
+  const double exact = 4.0 / Lattice::rho0;  // div(1/rho grad p) with rho = rho0
+  double worst = 0.0;
+  for (std::size_t a : L.interior) worst = std::max(worst, std::abs(out[a] - exact) / exact);
+  EXPECT_LT(worst, kLaplacianTolerance);
+}
+
+TEST(SphOperators, ViscousTermOfQuadraticVelocity) {
+  const Lattice L;
+  // u = (x^2 + 2xy, 3y^2 - x^2 + xy): lap u = (2, 4); the mixed terms must drop out.
+  std::vector<Vec2> u(L.x.size());
+  for (std::size_t a = 0; a < L.x.size(); ++a) {
+    const double x = L.x[a].x, y = L.x[a].y;
+    u[a] = Vec2{x * x + 2 * x * y, 3 * y * y - x * x + x * y};
+  }
+  const double nu = 1e-3;  // m^2/s; Eq. 20 is linear in nu
+  const double eta = 0.1 * L.kernel.smoothing_length();
+  std::vector<Vec2> out(L.x.size());
+  isph::viscous_acceleration(L.nbr, L.kernel, L.fields(), u, nu, eta * eta, out);
+  const Vec2 exact{2.0 * nu, 4.0 * nu};
+  double worst = 0.0;
+  for (std::size_t a : L.interior)
+    worst = std::max(worst, isph::norm(out[a] - exact) / isph::norm(exact));
+  EXPECT_LT(worst, kLaplacianTolerance);
+}
+
+}  // namespace

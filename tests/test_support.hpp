@@ -1,0 +1,112 @@
+#pragma once
+// Helpers shared by the tests: temporary folders, small cases built in code, running the
+// `isph` binary and reading files back.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <vector>
+
+#include "isph/cases/case.hpp"
+
+namespace isph::test {
+
+namespace fs = std::filesystem;
+
+// A folder under the system temp directory, removed with everything in it at scope exit.
+class TempDir {
+ public:
+  TempDir() {
+    std::string tmpl = (fs::temp_directory_path() / "isph_test_XXXXXX").string();
+    if (!::mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp failed");
+    path_ = tmpl;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const fs::path& path() const { return path_; }
+  fs::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  fs::path path_;
+};
+
+inline std::string read_text(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+inline void write_text(const fs::path& file, const std::string& text) {
+  std::ofstream out(file, std::ios::binary);
+  out << text;
+}
+
+// Single-quotes an argument for /bin/sh.
+inline std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    if (c == '\'') out += "'\\''";
+    else out += c;
+  }
+  return out + "'";
+}
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+// Runs a command line (already quoted) with stdout and stderr captured in `scratch`.
+inline CommandResult run_command(const std::string& command, const fs::path& scratch) {
+  const fs::path out = scratch / "cmd_stdout.txt", err = scratch / "cmd_stderr.txt";
+  const std::string line =
+      command + " >" + shell_quote(out.string()) + " 2>" + shell_quote(err.string());
+  const int status = std::system(line.c_str());
+  CommandResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = read_text(out);
+  r.err = read_text(err);
+  fs::remove(out);
+  fs::remove(err);
+  return r;
+}
+
+// Runs the built `isph` binary with the given arguments (each quoted).
+inline CommandResult run_isph(const std::vector<std::string>& args, const fs::path& scratch) {
+  std::string command = shell_quote(ISPH_BINARY);
+  for (const auto& a : args) {
+    command += ' ';  // (appended piecewise: "x" + std::string&& trips GCC 12's -Wrestrict)
+    command += shell_quote(a);
+  }
+  return run_command(command, scratch);
+}
+
+// Still water in an open tank: walls [0, width] x [0, wall_height] as one polyline (left
+// wall down, bed, right wall up; fluid on its left side), water [0, width] x [0, depth].
+inline Case still_water_case(double width, double depth, double dx, double wall_height) {
+  Case c;
+  c.name = "still_water_test";
+  c.particles.spacing = dx;
+  c.particles.h_over_spacing = 1.3;
+  c.time.end = 1.0;
+  c.boundary.dummy_layers = 2;
+  c.fluid_blocks.push_back({{0.0, 0.0}, {width, depth}});
+  WallSpec w;
+  w.name = "tank";
+  w.points = {{0.0, wall_height}, {0.0, 0.0}, {width, 0.0}, {width, wall_height}};
+  w.fluid_side = FluidSide::left;
+  c.walls.push_back(w);
+  return c;
+}
+
+}  // namespace isph::test
