@@ -4,6 +4,7 @@ add_executable(isph_tests
   test_neighbours.cpp
   test_operators.cpp
   test_ppe.cpp
+  test_cli.cpp
 )
 target_link_libraries(isph_tests PRIVATE isph_core GTest::gtest_main)
 target_compile_definitions(isph_tests PRIVATE
