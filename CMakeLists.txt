@@ -24,11 +24,13 @@ add_library(isph_core
   src/isph/sph/operators.cpp
   src/isph/boundary/walls.cpp
   src/isph/cases/builder.cpp
+  src/isph/cases/solitary_wave.cpp
   src/isph/ppe/assembly.cpp
   src/isph/ppe/linear_solver.cpp
   src/isph/solver/simulation.cpp
   src/isph/solver/stabilisers.cpp
   src/isph/diagnostics/measurements.cpp
+  src/isph/diagnostics/wave_gauge.cpp
   src/isph/io/case_reader.cpp
   src/isph/io/writers.cpp
   src/isph/io/runner.cpp

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
+#include <optional>
 
+#include "isph/cases/solitary_wave.hpp"
 #include "isph/kernel/cubic_spline.hpp"
 
 namespace isph {
@@ -76,8 +78,12 @@ BuiltCase build_case(const Case& c) {
     }
 
   std::vector<Vec2> fluid;
-  auto add_region = [&](const std::vector<Vec2>& lattice, const std::string& key) {
+  std::optional<SolitaryWave> wave;
+  if (c.solitary_wave) wave.emplace(*c.solitary_wave, norm(c.fluid.gravity));
+  auto add_region = [&](const std::vector<Vec2>& region, const std::string& key) {
     long kept = 0;
+    // [initial.solitary_wave]: the region is cut at, or extended up to, the wave surface.
+    const std::vector<Vec2> lattice = wave ? apply_solitary_wave(*wave, region, dx) : region;
     for (Vec2 p : lattice) {
       if (inside_walls(out.segments, p, dx, lo, hi)) {
         fluid.push_back(p);
@@ -107,6 +113,7 @@ BuiltCase build_case(const Case& c) {
   for (std::size_t i = 0; i < p.n_fluid; ++i) {
     p.position[i] = fluid[i];
     p.kind[i] = Kind::fluid;
+    if (wave) p.velocity[i] = wave->velocity(fluid[i]);
   }
   for (std::size_t i = 0; i < p.n_wall; ++i) {
     const std::size_t k = p.first_wall() + i;

@@ -32,7 +32,8 @@ std::vector<Vec2> block_lattice(const FluidBlock& block, double dx);
 std::vector<Vec2> polygon_lattice(const FluidPolygon& polygon, double dx);
 bool point_in_polygon(const std::vector<Vec2>& polygon, Vec2 p);
 
-// Builds every particle of a case: masses, densities and kinds set, velocities zero.
+// Builds every particle of a case: masses, densities and kinds set, velocities zero (or
+// those of [initial.solitary_wave], which also shapes the fluid regions' surface).
 // Throws GeometryError when a region yields no particle inside the walls.
 BuiltCase build_case(const Case& c);
 

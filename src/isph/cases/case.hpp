@@ -103,6 +103,49 @@ struct ForceGaugeSpec {
   double width = 1.0;  // m; 1 gives force per unit width (N/m)
 };
 
+// Free-surface elevation gauge at a fixed x (gauges.csv, m). See diagnostics/wave_gauge.hpp
+// for the definition of the surface height.
+struct WaveGaugeSpec {
+  std::string name;
+  double x = 0.0;
+};
+
+// Initial solitary wave (first-order Boussinesq, see cases/solitary_wave.hpp):
+// eta = H sech^2(k (x - x0)), k = sqrt(3H / (4 d^3)), c = sqrt(g (d + H)).
+struct SolitaryWaveSpec {
+  double height = 0.0;             // H, m
+  double depth = 0.0;              // d, still-water depth under the wave, m
+  double crest_x = 0.0;            // x0, m
+  double still_water_level = 0.0;  // y of the still-water surface; defaults to depth (bed at y = 0)
+};
+
+// A reference curve to compare a probe, force gauge or wave gauge with (read by the report).
+struct ReferenceSpec {
+  std::string name;
+  std::string file;           // as written in the case file
+  std::string resolved_file;  // absolute path found at read time; empty when not found
+  std::string probe;          // name of a probe, force gauge or wave gauge
+  std::string time_column;    // column name, or a 0-based index written as a string
+  std::string value_column;
+  double time_scale = 1.0;    // multiply the file's time to get the report's time unit
+  double value_scale = 1.0;   // multiply the file's value to get the report's value unit
+};
+
+// How the report presents a case: simulated values are multiplied by these scales.
+struct ReportParams {
+  double time_scale = 1.0;
+  std::string time_label = "t (s)";
+  double pressure_scale = 1.0;
+  std::string pressure_label = "p (Pa)";
+  double force_scale = 1.0;
+  std::string force_label = "F (N/m)";
+  double elevation_scale = 1.0;
+  std::string elevation_label = "eta (m)";
+  std::vector<double> snapshot_times;  // s; empty: four evenly spread snapshots
+  std::vector<double> rms_window;      // [t0, t1] in report time units; empty: the reference's range
+  std::string snapshot_colour = "velocity";  // velocity | pressure
+};
+
 struct Case {
   std::string name;
   std::string source_file;
@@ -117,6 +160,10 @@ struct Case {
   std::vector<WallSpec> walls;
   std::vector<ProbeSpec> probes;
   std::vector<ForceGaugeSpec> force_gauges;
+  std::vector<WaveGaugeSpec> wave_gauges;
+  std::optional<SolitaryWaveSpec> solitary_wave;  // [initial.solitary_wave]
+  std::vector<ReferenceSpec> references;
+  ReportParams report;
 
   double smoothing_length() const { return particles.h_over_spacing * particles.spacing; }
 };

@@ -1,6 +1,8 @@
 #include "isph/io/case_reader.hpp"
 
 #include <charconv>
+#include <cstdlib>
+#include <filesystem>
 #include <fmt/format.h>
 #include <map>
 #include <optional>
@@ -123,6 +125,30 @@ class TableReader {
       out.push_back(to_vec2(a->get(i), fmt::format("{}[{}]", path(key), i)));
     return out;
   }
+  std::vector<double> numbers(const std::string& key) {
+    const toml::node* n = node(key);
+    std::vector<double> out;
+    if (!n) return out;
+    const toml::array* a = n->as_array();
+    if (!a) fail(ctx_, path(key), n, "must be a list of numbers");
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      auto v = a->get(i)->value<double>();
+      if (!v) fail(ctx_, fmt::format("{}[{}]", path(key), i), a->get(i), "must be a number");
+      out.push_back(*v);
+    }
+    return out;
+  }
+  // A column of a CSV file: its header name (a string) or its 0-based index (an integer).
+  std::string column(const std::string& key) {
+    const toml::node* n = node(key);
+    if (!n) fail(ctx_, path(key), table_, "required key is missing (a column name or 0-based index)");
+    if (auto v = n->value_exact<std::string>()) return *v;
+    if (auto v = n->value_exact<int64_t>()) {
+      if (*v < 0) fail(ctx_, path(key), n, "a column index must not be negative");
+      return std::to_string(*v);
+    }
+    fail(ctx_, path(key), n, "must be a column name (string) or a 0-based index (integer)");
+  }
   // Sub-table (absent gives an empty reader).
   TableReader table(const std::string& key) {
     const toml::node* n = node(key);
@@ -214,6 +240,32 @@ void apply_override(toml::table& root, const std::string& assignment, Context& c
   t->insert_or_assign(parts.back(), *holder.get("value"));
   canonical += (canonical.empty() ? "" : ".") + parts.back();
   ctx.overridden.insert(canonical);
+}
+
+// A reference file: relative to the case file's folder, else to ../shared/reference beside
+// the project (the case file's folder's parent), else to each folder of ISPH_REFERENCE_PATH.
+std::string resolve_reference(const std::string& case_file, const std::string& file) {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> candidates;
+  const fs::path f(file);
+  if (f.is_absolute()) {
+    candidates.push_back(f);
+  } else {
+    const fs::path dir = fs::absolute(fs::path(case_file)).parent_path();
+    candidates.push_back(dir / f);
+    candidates.push_back(dir.parent_path().parent_path() / "shared" / "reference" / f);
+    candidates.push_back(dir.parent_path() / "shared" / "reference" / f);
+    if (const char* env = std::getenv("ISPH_REFERENCE_PATH")) {
+      std::stringstream ss(env);
+      for (std::string part; std::getline(ss, part, ':');)
+        if (!part.empty()) candidates.push_back(fs::path(part) / f);
+    }
+  }
+  for (const auto& c : candidates) {
+    std::error_code ec;
+    if (fs::is_regular_file(c, ec)) return fs::weakly_canonical(c, ec).string();
+  }
+  return "";
 }
 
 }  // namespace
@@ -349,6 +401,69 @@ Case read_case(const std::string& path, const std::vector<std::string>& override
     c.force_gauges.push_back(g);
     t.finish();
   }
+  for (auto& t : top.tables("wave_gauge")) {
+    WaveGaugeSpec g{t.string("name"), t.number("x")};
+    c.wave_gauges.push_back(g);
+    t.finish();
+  }
+  {
+    TableReader initial = top.table("initial");
+    TableReader t = initial.table("solitary_wave");
+    if (t.self()) {
+      SolitaryWaveSpec w;
+      w.height = t.positive("height");
+      w.depth = t.positive("depth");
+      w.crest_x = t.number("crest_x");
+      w.still_water_level = t.number("still_water_level", w.depth);
+      if (w.height > 0.8 * w.depth)
+        fail(ctx, "initial.solitary_wave.height", t.node("height"),
+             fmt::format("H/d = {:.3g} exceeds 0.8 (no solitary wave that high exists)",
+                         w.height / w.depth));
+      c.solitary_wave = w;
+      t.finish();
+    }
+    initial.finish();
+  }
+  {
+    TableReader t = top.table("report");
+    c.report.time_scale = t.positive("time_scale", 1.0);
+    c.report.time_label = t.string("time_label", std::string("t (s)"));
+    c.report.pressure_scale = t.positive("pressure_scale", 1.0);
+    c.report.pressure_label = t.string("pressure_label", std::string("p (Pa)"));
+    c.report.force_scale = t.positive("force_scale", 1.0);
+    c.report.force_label = t.string("force_label", std::string("F (N/m)"));
+    c.report.elevation_scale = t.positive("elevation_scale", 1.0);
+    c.report.elevation_label = t.string("elevation_label", std::string("eta (m)"));
+    c.report.snapshot_times = t.numbers("snapshot_times");
+    c.report.rms_window = t.numbers("rms_window");
+    if (!c.report.rms_window.empty() &&
+        (c.report.rms_window.size() != 2 || !(c.report.rms_window[1] > c.report.rms_window[0])))
+      fail(ctx, "report.rms_window", t.node("rms_window"), "must be [t0, t1] with t1 > t0");
+    c.report.snapshot_colour = t.choice<std::string>(
+        "snapshot_colour", {{"velocity", "velocity"}, {"pressure", "pressure"}}, "velocity");
+    t.finish();
+  }
+  for (auto& t : top.tables("reference")) {
+    ReferenceSpec r;
+    r.name = t.string("name");
+    r.file = t.string("file");
+    r.probe = t.string("probe");
+    r.time_column = t.column("time_column");
+    r.value_column = t.column("value_column");
+    r.time_scale = t.number("time_scale", 1.0);
+    r.value_scale = t.number("value_scale", 1.0);
+    r.resolved_file = resolve_reference(path, r.file);
+    bool known = false;
+    for (const auto& p : c.probes) known = known || p.name == r.probe;
+    for (const auto& g : c.force_gauges) known = known || g.name == r.probe;
+    for (const auto& g : c.wave_gauges) known = known || g.name == r.probe;
+    if (!known)
+      fail(ctx, t.path("probe"), t.node("probe"),
+           fmt::format("names '{}', which is no [[probe]], [[force_gauge]] or [[wave_gauge]] of the case",
+                       r.probe));
+    c.references.push_back(r);
+    t.finish();
+  }
   top.finish();
 
   if (c.fluid_blocks.empty() && c.fluid_polygons.empty())
@@ -420,6 +535,51 @@ toml::table case_to_table(const Case& c) {
   t.insert("wall", walls);
   if (!probes.empty()) t.insert("probe", probes);
   if (!gauges.empty()) t.insert("force_gauge", gauges);
+  if (!c.wave_gauges.empty()) {
+    toml::array wg;
+    for (const auto& g : c.wave_gauges) wg.push_back(toml::table{{"name", g.name}, {"x", g.x}});
+    t.insert("wave_gauge", wg);
+  }
+  if (c.solitary_wave) {
+    const auto& w = *c.solitary_wave;
+    t.insert("initial", toml::table{{"solitary_wave",
+                                     toml::table{{"height", w.height},
+                                                 {"depth", w.depth},
+                                                 {"crest_x", w.crest_x},
+                                                 {"still_water_level", w.still_water_level}}}});
+  }
+  {
+    auto nums = [](const std::vector<double>& v) {
+      toml::array a;
+      for (double x : v) a.push_back(x);
+      return a;
+    };
+    const ReportParams& r = c.report;
+    t.insert("report", toml::table{{"time_scale", r.time_scale},
+                                   {"time_label", r.time_label},
+                                   {"pressure_scale", r.pressure_scale},
+                                   {"pressure_label", r.pressure_label},
+                                   {"force_scale", r.force_scale},
+                                   {"force_label", r.force_label},
+                                   {"elevation_scale", r.elevation_scale},
+                                   {"elevation_label", r.elevation_label},
+                                   {"snapshot_times", nums(r.snapshot_times)},
+                                   {"rms_window", nums(r.rms_window)},
+                                   {"snapshot_colour", r.snapshot_colour}});
+  }
+  if (!c.references.empty()) {
+    toml::array refs;
+    for (const auto& r : c.references)
+      refs.push_back(toml::table{{"name", r.name},
+                                 {"file", r.file},
+                                 {"resolved_file", r.resolved_file},
+                                 {"probe", r.probe},
+                                 {"time_column", r.time_column},
+                                 {"value_column", r.value_column},
+                                 {"time_scale", r.time_scale},
+                                 {"value_scale", r.value_scale}});
+    t.insert("reference", refs);
+  }
   return t;
 }
 

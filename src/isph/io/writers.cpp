@@ -126,6 +126,14 @@ RunWriter::RunWriter(const fs::path& dir, const Simulation& sim) : dir_(dir) {
     for (const auto& g : c.force_gauges) forces_ << "," << g.name;
     forces_ << "\n";
   }
+  if (!c.wave_gauges.empty()) {
+    open(gauges_, "gauges.csv");
+    gauges_ << "time";
+    for (const auto& g : c.wave_gauges) gauges_ << "," << g.name;
+    gauges_ << "\n" << sim.time();  // the initial surface
+    for (double v : sim.wave_elevations()) gauges_ << ',' << v;
+    gauges_ << '\n';
+  }
 }
 
 void RunWriter::write_step(const Simulation& sim) {
@@ -144,6 +152,11 @@ void RunWriter::write_step(const Simulation& sim) {
     forces_ << d.time;
     for (double v : sim.wall_forces()) forces_ << ',' << v;
     forces_ << '\n';
+  }
+  if (gauges_.is_open()) {
+    gauges_ << d.time;
+    for (double v : sim.wave_elevations()) gauges_ << ',' << v;
+    gauges_ << '\n';
   }
 }
 
@@ -169,6 +182,7 @@ void RunWriter::flush() {
   diagnostics_.flush();
   if (probes_.is_open()) probes_.flush();
   if (forces_.is_open()) forces_.flush();
+  if (gauges_.is_open()) gauges_.flush();
 }
 
 }  // namespace isph

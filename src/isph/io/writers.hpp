@@ -1,5 +1,6 @@
 #pragma once
-// Output files of a run: diagnostics.csv, probes.csv, forces.csv, particles_NNNNNN.vtu with
+// Output files of a run: diagnostics.csv, probes.csv, forces.csv, gauges.csv (surface height
+// y in m per [[wave_gauge]], with a first row at the initial time), particles_NNNNNN.vtu with
 // particles.pvd, and run.json. Only this layer touches the output folder.
 #include <filesystem>
 #include <fstream>
@@ -30,7 +31,7 @@ class RunWriter {
   void write_pvd() const;
 
   std::filesystem::path dir_;
-  std::ofstream diagnostics_, probes_, forces_;
+  std::ofstream diagnostics_, probes_, forces_, gauges_;
   std::vector<double> snapshot_times_;
   std::vector<std::string> snapshot_files_;
 };

@@ -48,6 +48,9 @@ Simulation::Simulation(const Case& c)
   for (std::size_t i = 0; i < c.force_gauges.size(); ++i)
     forces_.push_back(
         force_weights(c.force_gauges[i], i, p_, segments_, c.walls, c.particles.spacing));
+  for (std::size_t i = 0; i < c.wave_gauges.size(); ++i)
+    wave_gauges_.emplace_back(c.wave_gauges[i], i, segments_, c.particles.spacing,
+                              c.smoothing_length());
 
   // The domain: the walls' bounding box with a margin of a few smoothing lengths.
   domain_lo_ = {std::numeric_limits<double>::max(), std::numeric_limits<double>::max()};
@@ -331,6 +334,12 @@ std::vector<double> Simulation::probe_pressures() const {
 std::vector<double> Simulation::wall_forces() const {
   std::vector<double> out;
   for (const auto& w : forces_) out.push_back(w.evaluate(p_.pressure));
+  return out;
+}
+
+std::vector<double> Simulation::wave_elevations() const {
+  std::vector<double> out;
+  for (const auto& g : wave_gauges_) out.push_back(g.evaluate(p_));
   return out;
 }
 

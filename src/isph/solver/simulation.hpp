@@ -9,6 +9,7 @@
 #include "isph/cases/case.hpp"
 #include "isph/core/particles.hpp"
 #include "isph/diagnostics/measurements.hpp"
+#include "isph/diagnostics/wave_gauge.hpp"
 #include "isph/kernel/cubic_spline.hpp"
 #include "isph/neighbours/neighbour_list.hpp"
 #include "isph/ppe/assembly.hpp"
@@ -69,6 +70,9 @@ class Simulation {
 
   std::vector<double> probe_pressures() const;
   std::vector<double> wall_forces() const;
+  // Surface height y (m) at each [[wave_gauge]].
+  std::vector<double> wave_elevations() const;
+  const std::vector<WaveGauge>& wave_gauges() const { return wave_gauges_; }
 
  private:
   double time_step() const;
@@ -92,6 +96,7 @@ class Simulation {
   Eigen::VectorXd ppe_x_;
   std::vector<WeightedSet> probes_;
   std::vector<WeightedSet> forces_;
+  std::vector<WaveGauge> wave_gauges_;
   long fluid_dropped_ = 0;
   Vec2 domain_lo_, domain_hi_;
 
