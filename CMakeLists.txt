@@ -41,6 +41,7 @@ target_link_libraries(isph_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus 
 
 add_executable(isph app/main.cpp)
 target_link_libraries(isph PRIVATE isph_core CLI11::CLI11)
+target_compile_definitions(isph PRIVATE ISPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 if(ISPH_BUILD_TESTS)
   enable_testing()

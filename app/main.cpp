@@ -1,9 +1,18 @@
 // isph: incompressible SPH for violent free-surface flows. The command line only.
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fmt/format.h>
+#include <fstream>
 #include <iostream>
+#include <map>
+#include <spawn.h>
+#include <sstream>
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <thread>
 #include <unistd.h>
 
 #include "isph/cases/builder.hpp"
@@ -56,6 +65,252 @@ int check(const std::string& file, const std::vector<std::string>& sets) {
   return 0;
 }
 
+// ---- study and plot -------------------------------------------------------------------
+
+namespace fs = std::filesystem;
+
+// The report script: $ISPH_TOOLS_DIR, then tools/ beside the build folder or the install
+// prefix, then the source tree this binary was built from.
+fs::path find_tool(const std::string& name) {
+  std::vector<fs::path> dirs;
+  if (const char* env = std::getenv("ISPH_TOOLS_DIR")) dirs.emplace_back(env);
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    dirs.push_back(exe.parent_path().parent_path() / "tools");
+    dirs.push_back(exe.parent_path().parent_path() / "share" / "isph" / "tools");
+  }
+#ifdef ISPH_SOURCE_DIR
+  dirs.push_back(fs::path(ISPH_SOURCE_DIR) / "tools");
+#endif
+  for (const auto& d : dirs)
+    if (fs::is_regular_file(d / name, ec)) return d / name;
+  return {};
+}
+
+// Debian's python3 (with matplotlib and numpy), unless $ISPH_PYTHON names another.
+std::string python() {
+  if (const char* env = std::getenv("ISPH_PYTHON")) return env;
+  if (fs::exists("/usr/bin/python3")) return "/usr/bin/python3";
+  return "python3";
+}
+
+extern "C" char** environ;
+
+// Starts a child with its output in `log` (appending) and OMP_NUM_THREADS=1 when asked.
+pid_t spawn(const std::vector<std::string>& args, const fs::path& log, bool single_thread) {
+  std::vector<std::string> env_store;
+  for (char** e = environ; *e; ++e) {
+    const std::string kv(*e);
+    if (single_thread && kv.rfind("OMP_NUM_THREADS=", 0) == 0) continue;
+    env_store.push_back(kv);
+  }
+  if (single_thread) env_store.push_back("OMP_NUM_THREADS=1");
+  std::vector<char*> argv, envp;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  for (auto& e : env_store) envp.push_back(e.data());
+  envp.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  if (!log.empty()) {
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
+                                     O_WRONLY | O_CREAT | O_APPEND, 0644);
+    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  }
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, args[0].c_str(), &actions, nullptr, argv.data(), envp.data());
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) return -1;
+  return pid;
+}
+
+std::string describe_status(int status) {
+  if (WIFEXITED(status)) {
+    switch (WEXITSTATUS(status)) {
+      case 0: return "completed";
+      case kExitBadInput: return "bad input (exit 2)";
+      case kExitFailed: return "failed (exit 3)";
+      default: return fmt::format("failed (exit {})", WEXITSTATUS(status));
+    }
+  }
+  if (WIFSIGNALED(status)) return fmt::format("killed by signal {}", WTERMSIG(status));
+  return "unknown";
+}
+
+int run_report(const fs::path& dir) {
+  const fs::path script = find_tool("study_report.py");
+  if (script.empty()) {
+    std::fprintf(stderr, "isph: tools/study_report.py not found (set ISPH_TOOLS_DIR); no report\n");
+    return kExitFailed;
+  }
+  const pid_t pid = spawn({python(), script.string(), dir.string()}, {}, false);
+  if (pid < 0) {
+    std::fprintf(stderr, "isph: cannot start %s\n", python().c_str());
+    return kExitFailed;
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
+    std::fprintf(stderr, "isph: the report script failed (%s)\n", describe_status(status).c_str());
+    return kExitFailed;
+  }
+  return 0;
+}
+
+struct Variant {
+  std::string name;
+  std::vector<std::string> sets;
+  std::string source_term;
+  double theta = 0.0;
+  pid_t pid = -1;
+  int status = -1;
+  std::string outcome = "not run";
+  double seconds = 0.0;
+  std::chrono::steady_clock::time_point start;
+};
+
+Variant make_variant(std::string name, std::vector<std::string> sets, std::string term, double theta) {
+  Variant v;
+  v.name = std::move(name);
+  v.sets = std::move(sets);
+  v.source_term = std::move(term);
+  v.theta = theta;
+  return v;
+}
+
+std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string part; std::getline(ss, part, ',');) {
+    const auto b = part.find_first_not_of(" \t"), e = part.find_last_not_of(" \t");
+    if (b != std::string::npos) out.push_back(part.substr(b, e - b + 1));
+  }
+  return out;
+}
+
+// Runs density, divergence and mixed (and mixed at each theta) as separate `isph run`
+// processes, `jobs` at a time, each single-threaded; then writes the report.
+int study(const std::string& file, const std::string& out, const std::vector<std::string>& sets,
+          const std::vector<std::string>& theta_args, int jobs, bool no_snapshots, bool no_report) {
+  const isph::Case c = load(file, sets);  // bad input stops here, before any run
+  std::vector<Variant> variants;
+  variants.push_back(make_variant("density", {"ppe.source_term=density"}, "density", 1.0));
+  variants.push_back(make_variant("divergence", {"ppe.source_term=divergence"}, "divergence", 0.0));
+  variants.push_back(make_variant("mixed", {"ppe.source_term=mixed"}, "mixed", c.ppe.theta));
+  std::vector<std::string> thetas;
+  for (const auto& a : theta_args)
+    for (const auto& t : split_list(a)) thetas.push_back(t);
+  for (const auto& t : thetas) {
+    double v = 0.0;
+    try {
+      std::size_t used = 0;
+      v = std::stod(t, &used);
+      if (used != t.size()) throw std::invalid_argument(t);
+    } catch (const std::exception&) {
+      throw isph::InputError(fmt::format("--theta: '{}' is not a number", t));
+    }
+    if (!(v >= 0.0 && v <= 1.0)) throw isph::InputError(fmt::format("--theta: {} is not in [0, 1]", t));
+    variants.push_back(
+        make_variant("mixed_theta" + t, {"ppe.source_term=mixed", "ppe.theta=" + t}, "mixed", v));
+  }
+  // Each variant's own case must be valid too (e.g. a theta override).
+  for (const auto& v : variants) {
+    std::vector<std::string> all = sets;
+    all.insert(all.end(), v.sets.begin(), v.sets.end());
+    load(file, all);
+  }
+
+  const fs::path dir(out);
+  fs::create_directories(dir);
+  std::error_code ec;
+  fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) exe = "/proc/self/exe";
+  if (jobs < 1) jobs = std::max(1u, std::thread::hardware_concurrency());
+  std::fprintf(stderr, "isph study: %s, %zu variants, %d at a time, output in %s\n", c.name.c_str(),
+               variants.size(), jobs, out.c_str());
+
+  std::map<pid_t, std::size_t> running;
+  std::size_t next = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (next < variants.size() || !running.empty()) {
+    while (next < variants.size() && static_cast<int>(running.size()) < jobs) {
+      Variant& v = variants[next];
+      const fs::path vdir = dir / v.name;
+      fs::create_directories(vdir);
+      fs::remove(vdir / "log.txt", ec);
+      std::vector<std::string> args = {exe.string(), "run", fs::absolute(file).string(), "--out",
+                                       vdir.string()};
+      for (const auto& s : sets) args.insert(args.end(), {"--set", s});
+      for (const auto& s : v.sets) args.insert(args.end(), {"--set", s});
+      if (no_snapshots) args.push_back("--no-snapshots");
+      v.start = std::chrono::steady_clock::now();
+      v.pid = spawn(args, vdir / "log.txt", true);
+      if (v.pid < 0) {
+        v.outcome = "could not start";
+        std::fprintf(stderr, "  %-22s could not start %s\n", v.name.c_str(), exe.c_str());
+      } else {
+        running[v.pid] = next;
+        std::fprintf(stderr, "  %-22s started (pid %d)\n", v.name.c_str(), static_cast<int>(v.pid));
+      }
+      ++next;
+    }
+    if (running.empty()) continue;
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, 0);
+    if (pid < 0) break;
+    auto it = running.find(pid);
+    if (it == running.end()) continue;
+    Variant& v = variants[it->second];
+    running.erase(it);
+    v.status = status;
+    v.outcome = describe_status(status);
+    v.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - v.start).count();
+    std::fprintf(stderr, "  %-22s %s after %.1f s (log: %s)\n", v.name.c_str(), v.outcome.c_str(),
+                 v.seconds, (dir / v.name / "log.txt").c_str());
+  }
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  toml::table root;
+  root.insert("program", "isph");
+  root.insert("version", ISPH_VERSION);
+  root.insert("kind", "study");
+  root.insert("case_file", fs::absolute(file).string());
+  root.insert("case_name", c.name);
+  toml::array set_array;
+  for (const auto& s : sets) set_array.push_back(s);
+  root.insert("sets", set_array);
+  root.insert("jobs", jobs);
+  root.insert("wall_clock_seconds", total);
+  toml::array vs;
+  bool all_ok = true;
+  for (const auto& v : variants) {
+    const bool ok = v.outcome == "completed";
+    all_ok = all_ok && ok;
+    toml::array vsets;
+    for (const auto& s : v.sets) vsets.push_back(s);
+    vs.push_back(toml::table{{"name", v.name},
+                             {"source_term", v.source_term},
+                             {"theta", v.theta},
+                             {"sets", vsets},
+                             {"dir", v.name},
+                             {"status", v.outcome},
+                             {"exit_code", WIFEXITED(v.status) ? WEXITSTATUS(v.status) : -1},
+                             {"wall_clock_seconds", v.seconds}});
+  }
+  root.insert("variants", vs);
+  root.insert("configuration", isph::case_to_table(c));
+  std::ostringstream json;
+  json << toml::json_formatter{root} << "\n";
+  std::ofstream(dir / "study.json") << json.str();
+  std::fprintf(stderr, "isph study: %s in %.1f s\n",
+               all_ok ? "all variants completed" : "some variants failed (see above)", total);
+  int rc = all_ok ? 0 : kExitFailed;
+  if (!no_report && run_report(dir) != 0) rc = kExitFailed;
+  else if (!no_report) std::fprintf(stderr, "isph study: report in %s\n", (dir / "report.html").c_str());
+  return rc;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -76,6 +331,24 @@ int main(int argc, char** argv) {
   check_cmd->add_option("case", case_file, "Case file (TOML)")->required();
   check_cmd->add_option("--set", sets, "Override a case key: dotted.key=value (repeatable)");
 
+  std::vector<std::string> thetas;
+  int jobs = 0;
+  bool no_report = false;
+  auto* study_cmd = app.add_subcommand(
+      "study", "Run density, divergence and mixed (and mixed at each --theta) in parallel "
+               "processes into OUT/<variant>/, then write OUT/report.html");
+  study_cmd->add_option("case", case_file, "Case file (TOML)")->required();
+  study_cmd->add_option("--out", out_dir, "Output folder")->required();
+  study_cmd->add_option("--set", sets, "Override a case key for every variant (repeatable)");
+  study_cmd->add_option("--theta", thetas, "Extra mixed variants at these theta, e.g. 0.01,0.03,0.1");
+  study_cmd->add_option("--jobs", jobs, "Variants run at a time (default: number of cores)");
+  study_cmd->add_flag("--no-snapshots", no_snapshots, "Write no VTU particle snapshots");
+  study_cmd->add_flag("--no-report", no_report, "Do not run tools/study_report.py");
+
+  std::string plot_dir;
+  auto* plot_cmd = app.add_subcommand("plot", "Redraw the plots and report of a run or study folder");
+  plot_cmd->add_option("dir", plot_dir, "Output folder of `isph run` or `isph study`")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -84,6 +357,12 @@ int main(int argc, char** argv) {
   try {
     if (*run_cmd) return run(case_file, out_dir, sets, no_snapshots);
     if (*check_cmd) return check(case_file, sets);
+    if (*study_cmd) return study(case_file, out_dir, sets, thetas, jobs, no_snapshots, no_report);
+    if (*plot_cmd) {
+      if (!fs::exists(fs::path(plot_dir) / "run.json") && !fs::exists(fs::path(plot_dir) / "study.json"))
+        throw isph::InputError(fmt::format("{}: neither run.json nor study.json found", plot_dir));
+      return run_report(plot_dir);
+    }
   } catch (const isph::InputError& e) {
     std::fprintf(stderr, "isph: bad input: %s\n", e.what());
     return kExitBadInput;
