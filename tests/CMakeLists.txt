@@ -1,6 +1,7 @@
 find_package(GTest REQUIRED)
 add_executable(isph_tests
   test_kernel.cpp
+  test_paper_cases.cpp
 )
 target_link_libraries(isph_tests PRIVATE isph_core GTest::gtest_main)
 target_compile_definitions(isph_tests PRIVATE

@@ -60,48 +60,75 @@ struct Builder {
 Vec2 unit(Vec2 v) { return (1.0 / norm(v)) * v; }
 
 // Removes boundary particles closer than `min_distance` to one kept before them (walls are
-// kept first). Dummies whose owner was removed move to the nearest kept wall particle.
+// kept first). Where a particle conflicts with exactly one kept particle of its own kind (the
+// two rows meeting at a corner that is concave on the solid side), the kept one moves to the
+// midpoint of the two instead, so the corner keeps no hole where the removed one stood; a
+// merged wall particle keeps the wall length of both (force integration). Dummies whose
+// owner was removed move to the merged or nearest kept wall particle.
 void remove_overlaps(BoundarySet& set, double min_distance) {
   const double cell = min_distance;
-  auto key = [cell](Vec2 p) {
-    const auto ix = static_cast<long long>(std::floor(p.x / cell));
-    const auto iy = static_cast<long long>(std::floor(p.y / cell));
-    return (ix * 73856093LL) ^ (iy * 19349663LL);
-  };
+  using Cell = std::pair<long long, long long>;
   auto cell_of = [cell](Vec2 p) {
-    return std::pair{static_cast<long long>(std::floor(p.x / cell)),
-                     static_cast<long long>(std::floor(p.y / cell))};
+    return Cell{static_cast<long long>(std::floor(p.x / cell)),
+                static_cast<long long>(std::floor(p.y / cell))};
   };
-  std::unordered_map<long long, std::vector<Vec2>> grid;
-  auto near_kept = [&](Vec2 p) {
+  auto key = [](Cell c) { return (c.first * 73856093LL) ^ (c.second * 19349663LL); };
+  struct Entry { bool wall; int index; };
+  std::unordered_map<long long, std::vector<Entry>> grid;
+  BoundarySet out;
+  auto position = [&](const Entry& e) {
+    return e.wall ? out.wall_position[e.index] : out.dummy_position[e.index];
+  };
+  auto conflicts = [&](Vec2 p) {
+    std::vector<Entry> found;
     auto [cx, cy] = cell_of(p);
     for (long long dx = -1; dx <= 1; ++dx)
       for (long long dy = -1; dy <= 1; ++dy) {
-        const Vec2 probe{(static_cast<double>(cx + dx) + 0.5) * cell,
-                         (static_cast<double>(cy + dy) + 0.5) * cell};
-        auto it = grid.find(key(probe));
+        auto it = grid.find(key({cx + dx, cy + dy}));
         if (it == grid.end()) continue;
-        for (Vec2 q : it->second)
-          if (norm2(p - q) < min_distance * min_distance) return true;
+        for (const Entry& e : it->second)
+          if (norm2(p - position(e)) < min_distance * min_distance) found.push_back(e);
       }
-    return false;
+    return found;
   };
-  BoundarySet out;
+  auto insert = [&](Entry e) { grid[key(cell_of(position(e)))].push_back(e); };
+  auto move = [&](Entry e, Vec2 to) {
+    auto& v = grid[key(cell_of(position(e)))];
+    v.erase(std::remove_if(v.begin(), v.end(),
+                           [&](const Entry& x) { return x.wall == e.wall && x.index == e.index; }),
+            v.end());
+    (e.wall ? out.wall_position[e.index] : out.dummy_position[e.index]) = to;
+    insert(e);
+  };
   std::vector<int> new_index(set.wall_position.size(), -1);
   for (std::size_t i = 0; i < set.wall_position.size(); ++i) {
     const Vec2 p = set.wall_position[i];
-    if (near_kept(p)) continue;
-    grid[key(p)].push_back(p);
+    const auto found = conflicts(p);
+    if (!found.empty()) {
+      if (found.size() == 1 && found[0].wall) {
+        const int q = found[0].index;
+        move(found[0], 0.5 * (out.wall_position[q] + p));
+        out.wall_normal[q] = unit(out.wall_normal[q] + set.wall_normal[i]);
+        out.wall_length[q] += set.wall_length[i];
+        new_index[i] = q;
+      }
+      continue;
+    }
     new_index[i] = static_cast<int>(out.wall_position.size());
     out.wall_position.push_back(p);
     out.wall_normal.push_back(set.wall_normal[i]);
     out.wall_segment.push_back(set.wall_segment[i]);
     out.wall_length.push_back(set.wall_length[i]);
+    insert({true, new_index[i]});
   }
   for (std::size_t i = 0; i < set.dummy_position.size(); ++i) {
     const Vec2 p = set.dummy_position[i];
-    if (near_kept(p)) continue;
-    grid[key(p)].push_back(p);
+    const auto found = conflicts(p);
+    if (!found.empty()) {
+      if (found.size() == 1 && !found[0].wall)
+        move(found[0], 0.5 * (out.dummy_position[found[0].index] + p));
+      continue;
+    }
     int owner = new_index[set.dummy_owner[i]];
     if (owner < 0) {
       double best = std::numeric_limits<double>::max();
@@ -114,6 +141,7 @@ void remove_overlaps(BoundarySet& set, double min_distance) {
     out.dummy_normal.push_back(set.dummy_normal[i]);
     out.dummy_owner.push_back(owner);
     out.dummy_segment.push_back(set.dummy_segment[i]);
+    insert({false, static_cast<int>(out.dummy_position.size()) - 1});
   }
   set = std::move(out);
 }
@@ -168,30 +196,51 @@ BoundarySet build_boundary(const std::vector<WallSegment>& segments,
             b.add_dummy(v + ((offset + i) * spacing) * n1 + ((offset + j) * spacing) * n2,
                         corner_normal, w, -1);
     } else {
-      // Any other angle: a fan of arcs between the two normals.
+      // Any other angle: in each layer, fill the path from the last particle of s1's row to
+      // the first of s2's row (half a row step along s1, the arc of radius r between the two
+      // normals, half a row step along s2) with evenly spaced particles, as many as make the
+      // spacing closest to ds. (Counting the arc alone left a gap of up to about one ds at
+      // small angles, e.g. at the toe of a 1:12 slope.)
       const double phi = std::acos(std::clamp(dot(n1, n2), -1.0, 1.0));
+      const double sgn = cross(n1, n2) >= 0 ? 1.0 : -1.0;
+      auto rotate = [&](double a) {  // n1 rotated toward n2 by angle a
+        return Vec2{n1.x * std::cos(a) - sgn * n1.y * std::sin(a),
+                    sgn * n1.x * std::sin(a) + n1.y * std::cos(a)};
+      };
+      auto row_step = [&](const WallSegment& s) {
+        return s.length / std::max(1, static_cast<int>(std::lround(s.length / spacing)));
+      };
+      const double half1 = 0.5 * row_step(s1), half2 = 0.5 * row_step(*s2);
       int corner_wall = -1;
       for (int k = 0; k <= layers; ++k) {
         const double r = (offset + k) * spacing;
-        const int n = static_cast<int>(std::lround(r * phi / spacing)) - 1;
+        const double arc = r * phi, total = half1 + arc + half2;
+        const int n = static_cast<int>(std::lround(total / spacing)) - 1;
         for (int j = 1; j <= n; ++j) {
-          const double a = phi * j / (n + 1);
-          // Rotate n1 toward n2 by angle a.
-          const double sgn = cross(n1, n2) >= 0 ? 1.0 : -1.0;
-          const Vec2 dir{n1.x * std::cos(a) - sgn * n1.y * std::sin(a),
-                         sgn * n1.x * std::sin(a) + n1.y * std::cos(a)};
+          const double at = total * j / (n + 1);
+          Vec2 pos, dir;
+          if (at < half1) {
+            dir = n1;
+            pos = v - (half1 - at) * s1.tangent + r * n1;
+          } else if (at <= half1 + arc || arc <= 0.0) {
+            dir = rotate(r > 0.0 ? (at - half1) / r : 0.0);
+            pos = v + r * dir;
+          } else {
+            dir = n2;
+            pos = v + (at - half1 - arc) * s2->tangent + r * n2;
+          }
           if (k == 0) {
-            corner_wall = b.add_wall(v + r * dir, -dir, -1, 0.0);
+            corner_wall = b.add_wall(pos, -dir, -1, 0.0);
           } else {
             int owner = corner_wall;
             if (owner < 0) {  // no wall particle in the fan: the nearest one overall
               double best = std::numeric_limits<double>::max();
               for (std::size_t w = 0; w < b.set.wall_position.size(); ++w) {
-                const double d = norm2(b.set.wall_position[w] - (v + r * dir));
+                const double d = norm2(b.set.wall_position[w] - pos);
                 if (d < best) { best = d; owner = static_cast<int>(w); }
               }
             }
-            b.add_dummy(v + r * dir, -dir, owner, -1);
+            b.add_dummy(pos, -dir, owner, -1);
           }
         }
       }
