@@ -105,8 +105,7 @@ class Variant:
         self.path = path
         self.run = load_json(os.path.join(path, "run.json")) or {}
         self.status = self.run.get("status") or status or "no run.json"
-        if self.run.get("error"):
-            self.status += ": " + self.run["error"]
+        self.error = self.run.get("error", "")
         cfg = self.run.get("configuration", {}).get("ppe", {})
         self.source_term = source_term or cfg.get("source_term", name)
         self.theta = theta if theta is not None else cfg.get("density_weight", cfg.get("theta"))
@@ -292,7 +291,8 @@ def plot_series(rep, variants, units, refs, kind, names):
         ax.set_xlabel(units.time_label)
         ax.set_ylabel(units.label[kind])
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=7)
     for k in range(n, nrow * ncol):
         axes[k // ncol][k % ncol].axis("off")
     title = {"pressure": "Wall pressure at the probes", "force": "Wall force",
@@ -315,8 +315,9 @@ def plot_errors(rep, variants, units):
     axes[1].set_xlabel(units.time_label)
     for ax in axes:
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
-        ax.set_yscale("log")
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=7)
+            ax.set_yscale("log")
     rep.save(fig, "errors", "Density and divergence errors",
              "Mean over the inner fluid particles, every step (the paper's Figs. 11-13).")
 
@@ -541,6 +542,9 @@ def main():
         plot_series(rep, variants, units, refs, kind, [n for n in names if kinds[n] == kind])
     plot_errors(rep, variants, units)
     rows = variant_rows(variants, units, names)
+    for v in variants:
+        if v.error:
+            notes.append(f"{v.name} failed: {v.error}")
     plot_theta(rep, variants, units, rows)
     try:
         plot_snapshots(rep, variants, units, report_cfg, dx)
