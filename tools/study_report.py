@@ -225,9 +225,12 @@ def peak(t, v, window=None):
 
 def compare(ts, vs, tr, vr, window):
     """RMS error, peak error, peak time error of (ts, vs) against (tr, vr) in the window."""
-    if window is None:
-        window = (max(ts.min(), tr.min()), min(ts.max(), tr.max()))
-    m = (tr >= window[0]) & (tr <= window[1]) & (tr >= ts.min()) & (tr <= ts.max())
+    # The stated window, cut to where both curves have data.
+    lo, hi = max(ts.min(), tr.min()), min(ts.max(), tr.max())
+    if window is not None:
+        lo, hi = max(lo, window[0]), min(hi, window[1])
+    window = (lo, hi)
+    m = (tr >= lo) & (tr <= hi)
     if m.sum() < 2:
         return None
     sim = np.interp(tr[m], ts, vs)
@@ -259,6 +262,10 @@ class Report:
 
     def save(self, fig, name, title, caption=""):
         path = os.path.join(self.plot_dir, name + ".png")
+        try:
+            fig.tight_layout()
+        except Exception:  # colour bars can defeat tight_layout; bbox_inches still trims
+            pass
         fig.savefig(path, dpi=110, bbox_inches="tight")
         plt.close(fig)
         self.figures.append((title, path, caption))
@@ -595,8 +602,8 @@ def main():
     md = [f"# {title}: source-term study", "", units_note, "", markdown_table(header, table), ""]
     if ref_rows:
         md += ["## Error against reference data", "",
-               "RMS of (simulation - reference) on the reference's times inside the window; "
-               "peak errors are simulation minus reference, peaks taken inside the window.", "",
+               "RMS of (simulation - reference) on the reference's times inside the window "
+               "(the case's rms_window cut to where both curves have data); peak errors are simulation minus reference, peaks taken inside the window.", "",
                markdown_table(ref_header, ref_rows), ""]
     if notes:
         md += ["## Notes", ""] + [f"- {n}" for n in notes] + [""]
