@@ -6,6 +6,7 @@ add_executable(isph_tests
   test_ppe.cpp
   test_cli.cpp
   test_physics.cpp
+  test_paper_cases.cpp
 )
 target_link_libraries(isph_tests PRIVATE isph_core GTest::gtest_main)
 target_compile_definitions(isph_tests PRIVATE
