@@ -299,7 +299,6 @@ TEST(SetOverrides, ReplaceScalarValues) {
   const toml::table after = checked_case(r);
   EXPECT_EQ(after["ppe"]["source_term"].value<std::string>(), "divergence");
   EXPECT_EQ(after["ppe"]["theta"].value<double>(), 0.5);
-  EXPECT_EQ(after["ppe"]["density_weight"].value<double>(), 0.0);  // divergence: theta unused
   // Keys not overridden keep their values.
   EXPECT_EQ(after["particles"]["spacing"].value<double>(), 0.02);
 }

@@ -285,15 +285,12 @@ TEST(Ppe, DetachedGroupsAreAnchoredNotSingular) {
   }
 }
 
-// Documents a sign problem (see the report on branch `tests`): for still water the pressure
-// of a dummy below the bed must exceed its wall particle's by rho0 |g| depth, i.e.
-// p_dummy = p_wall + rho0 g.(r_dummy - r_wall). dummy_pressure() (assembly.hpp) and the
-// matching right-hand side term in assemble_ppe use g.(r_wall - r_dummy), as DESIGN.md
-// writes it, which lowers the pressure with depth. Measured with the PPE of the still-water
-// test: the hydrostatic option gives p = -0.10 rho g (H - y) (negative everywhere) as coded,
-// and 1.87 rho g (H - y) with the sign flipped (the wall's divergence source already carries
-// the wall flux, so the offset counts it twice). Enable once the option is settled.
-TEST(Ppe, DISABLED_HydrostaticDummyPressureIncreasesWithDepth) {
+// For still water the pressure of a dummy below the bed must exceed its wall particle's by
+// rho0 |g| depth: p_dummy = p_wall + rho0 g.(r_dummy - r_wall). (DESIGN.md wrote the
+// difference the other way round; the code had followed it.) The option remains
+// experimental: in the still-water PPE of this file it gives 1.87 rho g (H - y), because the
+// wall's divergence source already carries the wall flux and the offset counts it twice.
+TEST(Ppe, HydrostaticDummyPressureIncreasesWithDepth) {
   const Vec2 g{0.0, -9.81};
   const Vec2 wall{0.5, -0.01}, dummy{0.5, -0.03};
   const double p = isph::dummy_pressure(isph::DummyPressure::hydrostatic, 1000.0, 1000.0, g,

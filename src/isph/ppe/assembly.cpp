@@ -108,7 +108,7 @@ void assemble_ppe(const PpeAssemblyInput& in, PpeSystem& sys) {
       if (p.kind[b] == Kind::dummy) {
         j = p.owner[b];
         if (in.dummy_pressure == DummyPressure::hydrostatic)
-          rhs += c * in.rest_density * dot(in.gravity, p.position[j] - p.position[b]);
+          rhs += c * in.rest_density * dot(in.gravity, p.position[b] - p.position[j]);
       }
       if (j == a) continue;  // p_a - p_a: no contribution
       diag += c;

@@ -48,7 +48,7 @@ struct PpeAssemblyInput {
 // One equation per fluid and wall particle that is not on the free surface:
 //   sum_b c_ab (p_a - p_b) = -source_a,  c_ab = -m_b 8/(rho_a+rho_b)^2 r.gradW/(r^2+eta^2) >= 0.
 // A dummy neighbour takes its owner's pressure (homogeneous Neumann), optionally plus the
-// hydrostatic difference rho0 g.(r_wall - r_dummy); free-surface neighbours have p = 0.
+// hydrostatic difference rho0 g.(r_dummy - r_wall) (higher below the wall particle); free-surface neighbours have p = 0.
 // Groups of unknowns with no path to a p = 0 condition (the matrix would be singular) are
 // anchored by pinning one unknown of the group to p = 0.
 void assemble_ppe(const PpeAssemblyInput& in, PpeSystem& sys);
@@ -57,7 +57,7 @@ void assemble_ppe(const PpeAssemblyInput& in, PpeSystem& sys);
 inline double dummy_pressure(DummyPressure mode, double owner_pressure, double rest_density,
                              Vec2 gravity, Vec2 owner_position, Vec2 dummy_position) {
   if (mode == DummyPressure::hydrostatic)
-    return owner_pressure + rest_density * dot(gravity, owner_position - dummy_position);
+    return owner_pressure + rest_density * dot(gravity, dummy_position - owner_position);
   return owner_pressure;
 }
 
