@@ -98,33 +98,28 @@ TEST_P(Hydrostatic, BottomPressureAndNoPenetration) {
 INSTANTIATE_TEST_SUITE_P(SourceTerms, Hydrostatic,
                          ::testing::Values("density", "mixed", "divergence"));
 
-// Lee et al. (2011) dam break at dx = 0.02, the three source terms, 3 s each; shared.
-class LeeDamBreak : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    for (const char* s : {"density", "divergence", "mixed"})
-      runs_[s] = run("dambreak_lee2011.toml", {std::string("ppe.source_term=") + s,
-                                               "particles.spacing=0.02"});
-  }
-  static std::map<std::string, History> runs_;
-};
-std::map<std::string, History> LeeDamBreak::runs_;
+// Lee et al. (2011) dam break at dx = 0.02, the three source terms, 3 s each. One test, so
+// CTest (which runs every test in its own process) runs the three cases once.
+TEST(LeeDamBreak, ThreeSourceTermsAtDx002) {
+  std::map<std::string, History> runs;
+  for (const char* s : {"density", "divergence", "mixed"})
+    runs[s] = run("dambreak_lee2011.toml",
+                  {std::string("ppe.source_term=") + s, "particles.spacing=0.02"});
 
-TEST_F(LeeDamBreak, AllSourceTermsRunThreeSeconds) {
-  for (const auto& [name, h] : runs_) {
+  // All three run their full 3 s.
+  for (const auto& [name, h] : runs) {
     EXPECT_TRUE(h.ok) << name << ": " << h.error;
     EXPECT_GE(h.time.back(), 3.0 - 1e-9) << name;
   }
-}
 
-TEST_F(LeeDamBreak, PaperErrorOrderingOverTheFirstSecond) {
+  // The paper's error ordering over the first second (Fig. 11).
   auto first_second_mean = [](const History& h, const std::vector<double>& v) {
     std::vector<double> w;
     for (std::size_t i = 0; i < h.time.size() && h.time[i] <= 1.0; ++i) w.push_back(v[i]);
     return mean(w);
   };
   std::map<std::string, double> den, div;
-  for (const auto& [name, h] : runs_) {
+  for (const auto& [name, h] : runs) {
     den[name] = first_second_mean(h, h.e_den);
     div[name] = first_second_mean(h, h.e_div);
     std::cout << "[lee dx=0.02 " << name << "] mean over t <= 1 s: E_den " << den[name]
@@ -133,10 +128,9 @@ TEST_F(LeeDamBreak, PaperErrorOrderingOverTheFirstSecond) {
   EXPECT_LT(den["density"], den["mixed"]);
   EXPECT_LT(den["mixed"], den["divergence"]);
   EXPECT_GT(div["density"], div["mixed"]);
-}
 
-// Martin & Moyce (1952), n^2 = 2: Z = x/a against T = t sqrt(2g/a), a = 0.4 m.
-TEST_F(LeeDamBreak, SurgeFrontAgainstMartinMoyce) {
+  // Surge front against Martin & Moyce (1952), n^2 = 2: Z = x/a against T = t sqrt(2g/a),
+  // a = 0.4 m, until the water reaches the right wall.
   const std::string file = std::string(ISPH_SOURCE_DIR) +
                            "/../shared/reference/martin_moyce_1952/mm1952_front_n2sq2_a2p25in_pysph.csv";
   std::ifstream in(file);
@@ -151,7 +145,7 @@ TEST_F(LeeDamBreak, SurgeFrontAgainstMartinMoyce) {
   }
   const double a = 0.4, scale = std::sqrt(2 * 9.81 / a);
   for (const char* name : {"mixed", "density"}) {
-    const History& h = runs_[name];
+    const History& h = runs[name];
     for (auto [T, Z] : mm) {
       const double t = T / scale;
       auto it = std::lower_bound(h.time.begin(), h.time.end(), t);
