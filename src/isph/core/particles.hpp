@@ -1,7 +1,9 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <algorithm>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include "isph/core/vec2.hpp"
@@ -39,6 +41,7 @@ struct Particles {
   // Per-particle diagnostics at the end of the step.
   std::vector<double> density_error;        // |rho - rho0| / rho0
   std::vector<double> velocity_divergence;  // Eq. 18
+  std::vector<int> id;                      // stable identity, kept through re-sorting
 
   std::size_t n_fluid = 0;
   std::size_t n_wall = 0;
@@ -64,6 +67,24 @@ struct Particles {
     wall_normal.resize(n);
     density_error.resize(n, 0.0);
     velocity_divergence.resize(n, 0.0);
+    const std::size_t old = id.size();
+    id.resize(n);
+    for (std::size_t i = old; i < n; ++i) id[i] = static_cast<int>(i);
+  }
+
+  // Reorders the fluid particles: new fluid particle i is old particle order[i]. Wall and
+  // dummy particles keep their places, so dummy->wall ownership is untouched.
+  void permute_fluid(const std::vector<int>& order) {
+    auto apply = [&](auto& v) {
+      using T = typename std::decay_t<decltype(v)>::value_type;
+      std::vector<T> tmp(order.size());
+      for (std::size_t i = 0; i < order.size(); ++i) tmp[i] = v[static_cast<std::size_t>(order[i])];
+      std::copy(tmp.begin(), tmp.end(), v.begin());
+    };
+    apply(position); apply(velocity); apply(pressure); apply(density); apply(mass);
+    apply(kind); apply(free_surface); apply(active); apply(owner); apply(segment);
+    apply(wall_length); apply(wall_normal); apply(density_error); apply(velocity_divergence);
+    apply(id);
   }
 };
 

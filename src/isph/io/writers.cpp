@@ -65,6 +65,7 @@ void write_vtu(const fs::path& file, const Particles& p) {
       {"active", "UInt8", 1, raw_bytes(active)},
       {"density_error", "Float64", 1, raw_bytes(p.density_error)},
       {"velocity_divergence", "Float64", 1, raw_bytes(p.velocity_divergence)},
+      {"id", "Int32", 1, raw_bytes(p.id)},
   };
   AppendedArray pts{"Points", "Float64", 3, raw_bytes(points)};
   std::vector<AppendedArray> cells = {{"connectivity", "Int64", 1, raw_bytes(connectivity)},

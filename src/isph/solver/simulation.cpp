@@ -30,6 +30,8 @@ class StageTimer {
 
 // Verlet skin of the neighbour lists, in smoothing lengths.
 constexpr double kSkinOverH = 0.3;
+// Fluid particles are re-sorted by cell this often (steps), so neighbours stay close in memory.
+constexpr long kSortInterval = 20;
 
 }  // namespace
 
@@ -304,7 +306,27 @@ void Simulation::diagnose(double dt) {
                                       diag_.step + 1, diag_.time + dt));
 }
 
+// Orders the fluid particles by the cell (of size 2h) they lie in, row by row, ties by id, so
+// that the order depends only on the positions and neighbours sit close in memory.
+void Simulation::sort_fluid_by_cell() {
+  StageTimer timer(times_.neighbours);
+  const double inv = 1.0 / kernel_.support();
+  std::vector<std::pair<long long, int>> key(p_.n_fluid);
+  for (std::size_t a = 0; a < p_.n_fluid; ++a) {
+    const Vec2 x = p_.position[a] - domain_lo_;
+    const auto cx = static_cast<long long>(std::floor(x.x * inv));
+    const auto cy = static_cast<long long>(std::floor(x.y * inv));
+    key[a] = {cy * (1LL << 31) + cx, p_.id[a]};
+  }
+  std::vector<int> order(p_.n_fluid);
+  for (std::size_t a = 0; a < p_.n_fluid; ++a) order[a] = static_cast<int>(a);
+  std::sort(order.begin(), order.end(), [&](int i, int j) { return key[i] < key[j]; });
+  p_.permute_fluid(order);
+  neighbours_.invalidate();
+}
+
 void Simulation::step() {
+  if (diag_.step % kSortInterval == 0) sort_fluid_by_cell();
   const double dt = time_step();
   if (!(dt >= case_.time.dt_min))
     throw SimulationError(fmt::format("time step {:.3g} s fell below time.dt_min = {:.3g} s at "

@@ -84,6 +84,7 @@ class Simulation {
   void correct(double dt);
   void stabilise(double dt);
   void enforce_walls();
+  void sort_fluid_by_cell();
   void diagnose(double dt);
 
   Case case_;
