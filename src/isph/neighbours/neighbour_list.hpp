@@ -33,6 +33,7 @@ class NeighbourList {
   // Cell-linked list scratch, kept between builds to avoid reallocation.
   std::vector<int> cell_start_;
   std::vector<int> cell_particles_;
+  std::vector<int> cell_fill_;
   std::vector<int> particle_cell_;
   std::vector<int> row_count_;
 };
