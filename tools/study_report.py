@@ -108,7 +108,7 @@ class Variant:
         self.error = self.run.get("error", "")
         cfg = self.run.get("configuration", {}).get("ppe", {})
         self.source_term = source_term or cfg.get("source_term", name)
-        self.theta = theta if theta is not None else cfg.get("density_weight", cfg.get("theta"))
+        self.theta = theta if theta is not None else self.run.get("ppe_density_weight", cfg.get("theta"))
         self.diag = read_csv(os.path.join(path, "diagnostics.csv"))
         self.series = {}  # name -> (kind, t, values) in SI units
         for kind, fname in (("pressure", "probes.csv"), ("force", "forces.csv"),
