@@ -16,6 +16,11 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+# hypre (BoomerAMG for large PPE systems): Debian ships no CMake config for it, and builds
+# it with MPI, so MPI comes too (one rank; the solver initialises MPI itself).
+find_package(MPI REQUIRED COMPONENTS CXX)
+find_path(HYPRE_INCLUDE_DIR HYPRE.h PATH_SUFFIXES hypre REQUIRED)
+find_library(HYPRE_LIBRARY HYPRE REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
@@ -26,6 +31,7 @@ add_library(isph_core
   src/isph/cases/builder.cpp
   src/isph/ppe/assembly.cpp
   src/isph/ppe/linear_solver.cpp
+  src/isph/ppe/hypre_solver.cpp
   src/isph/solver/simulation.cpp
   src/isph/solver/stabilisers.cpp
   src/isph/diagnostics/measurements.cpp
@@ -36,9 +42,16 @@ add_library(isph_core
 target_include_directories(isph_core PUBLIC src)
 target_compile_definitions(isph_core PUBLIC ISPH_VERSION="${PROJECT_VERSION}")
 target_link_libraries(isph_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus fmt::fmt OpenMP::OpenMP_CXX)
+# hypre's headers are only seen by the solver that wraps it.
+target_include_directories(isph_core SYSTEM PRIVATE ${HYPRE_INCLUDE_DIR})
+target_link_libraries(isph_core PRIVATE ${HYPRE_LIBRARY} MPI::MPI_CXX)
 
 add_executable(isph app/main.cpp)
 target_link_libraries(isph PRIVATE isph_core CLI11::CLI11)
+
+if(ISPH_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
 
 if(ISPH_BUILD_TESTS)
   enable_testing()

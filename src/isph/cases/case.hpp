@@ -36,13 +36,20 @@ struct TimeParams {
 
 enum class DummyPressure { wall, hydrostatic };
 enum class Preconditioner { ilut, jacobi };
+// The PPE linear solver: Eigen's BiCGSTAB (preconditioner below), hypre's BoomerAMG under a
+// Krylov method, or auto: Eigen below auto_crossover unknowns, hypre from there on.
+enum class PpeSolver { automatic, eigen, hypre };
+enum class Krylov { bicgstab, gmres };  // the Krylov method around BoomerAMG (hypre only)
 
 struct PpeParams {
   SourceTerm source_term = SourceTerm::mixed;
   double theta = 0.03;                   // weight of the density-invariant part (mixed only)
   double free_surface_threshold = 0.99;  // beta: rho* < beta rho0 is free surface
-  std::string solver = "bicgstab";
-  Preconditioner preconditioner = Preconditioner::jacobi;
+  PpeSolver solver = PpeSolver::eigen;  // Jacobi-BiCGSTAB unless the case asks otherwise
+  Preconditioner preconditioner = Preconditioner::jacobi;  // eigen only
+  Krylov krylov = Krylov::bicgstab;      // hypre only
+  int auto_crossover = 1500;             // auto: unknowns from which hypre is used (measured)
+  bool amg_reuse = true;                 // hypre: keep the AMG setup while it works
   double tolerance = 1e-8;               // relative residual
   int max_iterations = 2000;
   double eta_over_h = 0.1;               // eta = 0.1 h in Eq. 19
@@ -122,5 +129,7 @@ struct Case {
 };
 
 std::string to_string(SourceTerm s);
+std::string to_string(PpeSolver s);     // defined in ppe/linear_solver.cpp
+std::string to_string(Krylov k);
 
 }  // namespace isph

@@ -275,10 +275,22 @@ Case read_case(const std::string& path, const std::vector<std::string>& override
         SourceTerm::mixed);
     c.ppe.theta = t.in_range("theta", 0.0, 1.0, 0.03);
     c.ppe.free_surface_threshold = t.in_range("free_surface_threshold", 0.5, 1.0, 0.99);
-    c.ppe.solver = t.choice<std::string>("solver", {{"bicgstab", "bicgstab"}}, "bicgstab");
+    c.ppe.solver = t.choice<PpeSolver>(
+        "solver", {{"auto", PpeSolver::automatic}, {"eigen", PpeSolver::eigen},
+                   {"hypre", PpeSolver::hypre}},
+        c.ppe.solver);
     c.ppe.preconditioner = t.choice<Preconditioner>(
         "preconditioner", {{"ilut", Preconditioner::ilut}, {"jacobi", Preconditioner::jacobi}},
         Preconditioner::jacobi);
+    c.ppe.krylov = t.choice<Krylov>(
+        "krylov", {{"bicgstab", Krylov::bicgstab}, {"gmres", Krylov::gmres}}, c.ppe.krylov);
+    {
+      const long crossover = t.integer("auto_crossover", c.ppe.auto_crossover);
+      if (crossover < 0 || crossover > 2000000000L)
+        fail(ctx, "ppe.auto_crossover", t.node("auto_crossover"), "must lie in [0, 2e9]");
+      c.ppe.auto_crossover = static_cast<int>(crossover);
+    }
+    c.ppe.amg_reuse = t.boolean("amg_reuse", c.ppe.amg_reuse);
     c.ppe.tolerance = t.in_range("tolerance", 1e-14, 1e-1, 1e-8);
     c.ppe.max_iterations = static_cast<int>(t.integer("max_iterations", 2000));
     if (c.ppe.max_iterations < 1)
@@ -384,10 +396,13 @@ toml::table case_to_table(const Case& c) {
                               {"theta", c.ppe.theta},
                               {"density_weight", c.ppe.density_weight()},
                               {"free_surface_threshold", c.ppe.free_surface_threshold},
-                              {"solver", c.ppe.solver},
+                              {"solver", to_string(c.ppe.solver)},
                               {"preconditioner", c.ppe.preconditioner == Preconditioner::ilut
                                                      ? "ilut"
                                                      : "jacobi"},
+                              {"krylov", to_string(c.ppe.krylov)},
+                              {"auto_crossover", c.ppe.auto_crossover},
+                              {"amg_reuse", c.ppe.amg_reuse},
                               {"tolerance", c.ppe.tolerance},
                               {"max_iterations", c.ppe.max_iterations},
                               {"eta_over_h", c.ppe.eta_over_h}});

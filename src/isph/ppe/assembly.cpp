@@ -13,22 +13,51 @@ namespace {
 // (one touching a p = 0 condition) form singular groups. The matrix is nonsingular when
 // every row is chained to such a row (weakly chained diagonal dominance); pin one unknown
 // of each unchained group to p = 0.
-int anchor_detached_groups(PpeSystem& sys, const Eigen::VectorXd& dominance_margin) {
+//
+// `chained` comes in marking the strictly dominant rows. Sweeps over the rows in both
+// orders (a row is chained when one of its columns is) reach the fixed point in a few
+// passes on particle orderings (lattice, cell order): that fixed point is exactly the set of
+// rows that reach a dominant row. Only when rows are left unchained (a detached group) or the
+// sweeps have not settled is the reverse adjacency built for the exact search and anchoring.
+int anchor_detached_groups(PpeSystem& sys, std::vector<std::uint8_t>& chained) {
   SparseMatrix& A = sys.matrix;
   const int n = static_cast<int>(A.rows());
-  std::vector<std::uint8_t> chained(static_cast<std::size_t>(n), 0);
+  const int* outer = A.outerIndexPtr();
+  const int* inner = A.innerIndexPtr();
+  auto reaches_chained = [&](int i) {
+    for (int k = outer[i]; k < outer[i + 1]; ++k)
+      if (chained[static_cast<std::size_t>(inner[k])]) return true;
+    return false;
+  };
+  long unchained = 0;
+  for (int i = 0; i < n; ++i) unchained += chained[static_cast<std::size_t>(i)] ? 0 : 1;
+  bool settled = unchained == 0;
+  for (int sweep = 0; sweep < 8 && !settled; ++sweep) {
+    const long before = unchained;
+    const bool backward = sweep % 2 == 0;
+    for (int s = 0; s < n; ++s) {
+      const int i = backward ? n - 1 - s : s;
+      if (!chained[static_cast<std::size_t>(i)] && reaches_chained(i)) {
+        chained[static_cast<std::size_t>(i)] = 1;
+        --unchained;
+      }
+    }
+    settled = unchained == 0 || unchained == before;
+  }
+  if (unchained == 0) return 0;
+
   // Reverse adjacency: who links to j.
   std::vector<int> rstart(static_cast<std::size_t>(n) + 1, 0);
   for (int i = 0; i < n; ++i)
-    for (SparseMatrix::InnerIterator it(A, i); it; ++it)
-      if (it.col() != i) ++rstart[static_cast<std::size_t>(it.col()) + 1];
+    for (int k = outer[i]; k < outer[i + 1]; ++k)
+      if (inner[k] != i) ++rstart[static_cast<std::size_t>(inner[k]) + 1];
   for (int j = 0; j < n; ++j) rstart[j + 1] += rstart[j];
   std::vector<int> rlist(static_cast<std::size_t>(rstart[n]));
   {
     std::vector<int> fill(rstart.begin(), rstart.end() - 1);
     for (int i = 0; i < n; ++i)
-      for (SparseMatrix::InnerIterator it(A, i); it; ++it)
-        if (it.col() != i) rlist[fill[it.col()]++] = i;
+      for (int k = outer[i]; k < outer[i + 1]; ++k)
+        if (inner[k] != i) rlist[fill[inner[k]]++] = i;
   }
   std::vector<int> queue;
   auto propagate = [&]() {
@@ -43,10 +72,7 @@ int anchor_detached_groups(PpeSystem& sys, const Eigen::VectorXd& dominance_marg
     }
   };
   for (int i = 0; i < n; ++i)
-    if (dominance_margin[i] > 1e-12 * A.coeff(i, i)) {
-      chained[i] = 1;
-      queue.push_back(i);
-    }
+    if (chained[static_cast<std::size_t>(i)]) queue.push_back(i);
   propagate();
   int anchored = 0;
   for (int i = 0; i < n; ++i) {
@@ -86,8 +112,10 @@ void assemble_ppe(const PpeAssemblyInput& in, PpeSystem& sys) {
     sys.row_start[i + 1] = sys.row_start[i] + static_cast<int>(nbr.of(sys.particle_of[i]).size()) + 1;
   sys.row_cols.resize(static_cast<std::size_t>(sys.row_start[n]));
   sys.row_vals.resize(static_cast<std::size_t>(sys.row_start[n]));
-  std::vector<int> row_nnz(static_cast<std::size_t>(n));
-  Eigen::VectorXd margin(n);
+  std::vector<int>& row_nnz = sys.row_nnz;
+  row_nnz.resize(static_cast<std::size_t>(n));
+  std::vector<std::uint8_t>& chained = sys.chained;
+  chained.resize(static_cast<std::size_t>(n));
 
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < n; ++i) {
@@ -154,13 +182,18 @@ void assemble_ppe(const PpeAssemblyInput& in, PpeSystem& sys) {
     if (diag <= 0.0) rhs = 0.0;
     row_nnz[static_cast<std::size_t>(i)] = w + 1;
     sys.rhs[i] = rhs;
-    margin[i] = diag > 0.0 ? diag - offsum : 1.0;
+    // Strictly diagonally dominant rows (touching a p = 0 condition) seed the singularity
+    // check; an isolated row (p_a = 0) is one too.
+    chained[static_cast<std::size_t>(i)] = diag > 0.0 ? (diag - offsum > 1e-12 * diag) : 1;
   }
 
   SparseMatrix& A = sys.matrix;
-  A.resize(n, n);
+  A.resize(n, n);  // keeps the storage of the entries
   int nnz = 0;
   for (int i = 0; i < n; ++i) nnz += row_nnz[static_cast<std::size_t>(i)];
+  // Headroom, so a few more entries than last step do not reallocate (and fault in) the
+  // whole matrix again.
+  if (A.data().allocatedSize() < nnz) A.data().reserve(nnz + nnz / 8);
   A.resizeNonZeros(nnz);
   int* outer = A.outerIndexPtr();
   outer[0] = 0;
@@ -172,7 +205,7 @@ void assemble_ppe(const PpeAssemblyInput& in, PpeSystem& sys) {
     std::copy_n(sys.row_vals.data() + sys.row_start[i], row_nnz[static_cast<std::size_t>(i)],
                 A.valuePtr() + outer[i]);
   }
-  sys.anchored = anchor_detached_groups(sys, margin);
+  sys.anchored = anchor_detached_groups(sys, chained);
 }
 
 }  // namespace isph

@@ -1,6 +1,7 @@
 #pragma once
 // Assembly of the pressure Poisson equation (Eq. 14 with the Laplacian of Eq. 19).
 #include <Eigen/Sparse>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -32,6 +33,8 @@ struct PpeSystem {
   std::vector<int> row_start;
   std::vector<int> row_cols;
   std::vector<double> row_vals;
+  std::vector<int> row_nnz;
+  std::vector<std::uint8_t> chained;  // singularity check: row reaches a p = 0 condition
 };
 
 struct PpeAssemblyInput {

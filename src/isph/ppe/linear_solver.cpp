@@ -1,6 +1,10 @@
 #include "isph/ppe/linear_solver.hpp"
 
 #include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+
+#include "isph/ppe/hypre_solver.hpp"
 
 namespace isph {
 
@@ -37,7 +41,7 @@ class EigenBiCGSTAB final : public LinearSolver {
     x = solver_.solveWithGuess(b, guess);
     r.solve_seconds = seconds_since(t0);
     r.iterations = static_cast<int>(solver_.iterations());
-    r.residual = (b - A * x).norm() / b.norm();
+    r.residual = relative_residual(A, b, x);
     r.converged = solver_.info() == Eigen::Success && std::isfinite(r.residual);
     return r;
   }
@@ -48,9 +52,7 @@ class EigenBiCGSTAB final : public LinearSolver {
   std::string name_;
 };
 
-}  // namespace
-
-std::unique_ptr<LinearSolver> make_linear_solver(const PpeParams& params) {
+std::unique_ptr<LinearSolver> make_eigen_solver(const PpeParams& params) {
   switch (params.preconditioner) {
     case Preconditioner::jacobi:
       return std::make_unique<EigenBiCGSTAB<Eigen::DiagonalPreconditioner<double>>>(
@@ -60,6 +62,78 @@ std::unique_ptr<LinearSolver> make_linear_solver(const PpeParams& params) {
   }
   return std::make_unique<EigenBiCGSTAB<Eigen::IncompleteLUT<double, int>>>(
       params.tolerance, params.max_iterations, "eigen-bicgstab-ilut");
+}
+
+HypreOptions hypre_options(const PpeParams& params) {
+  HypreOptions o;
+  o.krylov = params.krylov;
+  o.tolerance = params.tolerance;
+  o.max_iterations = params.max_iterations;
+  o.reuse_setup = params.amg_reuse;
+  return o;
+}
+
+// Eigen below a number of unknowns, hypre from there on (the crossover is measured, see
+// docs/performance.md). hypre, and with it MPI, is only started once a system is that large.
+// A 5 % hysteresis keeps a system whose size hovers at the crossover on one solver.
+class AutoSolver final : public LinearSolver {
+ public:
+  explicit AutoSolver(const PpeParams& params)
+      : params_(params), eigen_(make_eigen_solver(params)) {}
+
+  SolveReport solve(const SparseMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x) override {
+    const double n = static_cast<double>(A.rows());
+    const double crossover = static_cast<double>(params_.auto_crossover);
+    if (!use_hypre_ && n >= crossover) use_hypre_ = true;
+    else if (use_hypre_ && n < 0.95 * crossover) use_hypre_ = false;
+    if (!use_hypre_) return eigen_->solve(A, b, x);
+    if (!hypre_) hypre_ = make_hypre_solver(hypre_options(params_));
+    return hypre_->solve(A, b, x);
+  }
+  std::string name() const override {
+    return fmt::format("auto ({} below {} unknowns, else hypre-boomeramg-{})", eigen_->name(),
+                       params_.auto_crossover, to_string(params_.krylov));
+  }
+
+ private:
+  PpeParams params_;
+  std::unique_ptr<LinearSolver> eigen_;
+  std::unique_ptr<LinearSolver> hypre_;
+  bool use_hypre_ = false;
+};
+
+}  // namespace
+
+double relative_residual(const SparseMatrix& A, const Eigen::VectorXd& b, const Eigen::VectorXd& x) {
+  const double bn = b.norm();
+  const double rn = (b - A * x).norm();
+  return bn > 0.0 ? rn / bn : rn;
+}
+
+std::unique_ptr<LinearSolver> make_linear_solver(const PpeParams& params) {
+  switch (params.solver) {
+    case PpeSolver::eigen: return make_eigen_solver(params);
+    case PpeSolver::hypre: return make_hypre_solver(hypre_options(params));
+    case PpeSolver::automatic: break;
+  }
+  return std::make_unique<AutoSolver>(params);
+}
+
+std::string to_string(PpeSolver s) {
+  switch (s) {
+    case PpeSolver::automatic: return "auto";
+    case PpeSolver::eigen: return "eigen";
+    case PpeSolver::hypre: return "hypre";
+  }
+  return "?";
+}
+
+std::string to_string(Krylov k) {
+  switch (k) {
+    case Krylov::bicgstab: return "bicgstab";
+    case Krylov::gmres: return "gmres";
+  }
+  return "?";
 }
 
 }  // namespace isph

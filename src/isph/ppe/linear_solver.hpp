@@ -11,10 +11,11 @@ namespace isph {
 
 struct SolveReport {
   int iterations = 0;
-  double residual = 0.0;  // final ||b - Ax|| / ||b||
+  double residual = 0.0;  // final ||b - Ax|| / ||b||, computed in double from A, b and x
   bool converged = false;
-  double setup_seconds = 0.0;
-  double solve_seconds = 0.0;
+  double setup_seconds = 0.0;  // preconditioner (and, for hypre, matrix hand-over)
+  double solve_seconds = 0.0;  // Krylov iterations
+  bool setup_reused = false;   // hypre: the AMG hierarchy of an earlier step was reused
 };
 
 class LinearSolver {
@@ -25,6 +26,11 @@ class LinearSolver {
   virtual std::string name() const = 0;
 };
 
+// ppe.solver: "eigen" (BiCGSTAB with ppe.preconditioner), "hypre" (BoomerAMG + ppe.krylov) or
+// "auto" (eigen below ppe.auto_crossover unknowns, hypre from there on).
 std::unique_ptr<LinearSolver> make_linear_solver(const PpeParams& params);
+
+// ||b - Ax|| / ||b|| (||b - Ax|| when b = 0).
+double relative_residual(const SparseMatrix& A, const Eigen::VectorXd& b, const Eigen::VectorXd& x);
 
 }  // namespace isph

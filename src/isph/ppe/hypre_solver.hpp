@@ -1,0 +1,35 @@
+#pragma once
+// The PPE solved with hypre: BoomerAMG preconditioning a Krylov method that does not need a
+// symmetric matrix (BiCGSTAB or GMRES), on one MPI rank (MPI_COMM_SELF).
+#include <memory>
+
+#include "isph/cases/case.hpp"
+#include "isph/ppe/linear_solver.hpp"
+
+namespace isph {
+
+// Initialises MPI (singleton, no mpirun needed) and hypre once per process; registers
+// MPI_Finalize with atexit when it was this call that initialised MPI. Safe to call often.
+void ensure_hypre_initialised();
+
+struct HypreOptions {
+  Krylov krylov = Krylov::bicgstab;
+  double tolerance = 1e-8;  // ||b - Ax|| / ||b||
+  int max_iterations = 2000;
+  // Keep the AMG hierarchy of an earlier matrix of the same size as the preconditioner while
+  // the iterations stay below reuse_factor x those of the solve right after the last setup.
+  bool reuse_setup = true;
+  double reuse_factor = 1.5;
+  int gmres_restart = 20;
+  // BoomerAMG (see docs/performance.md for the measurements behind these defaults).
+  double strong_threshold = 0.25;
+  int coarsen_type = 10;   // HMIS
+  int interp_type = 6;     // extended+i
+  int p_max_elements = 4;  // interpolation truncation
+  int aggressive_levels = 0;  // levels of aggressive coarsening (cheaper setup, more iterations)
+};
+
+// Throws std::runtime_error when hypre cannot be initialised.
+std::unique_ptr<LinearSolver> make_hypre_solver(const HypreOptions& options);
+
+}  // namespace isph
