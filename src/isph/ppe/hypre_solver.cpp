@@ -139,21 +139,33 @@ class HypreSolver final : public LinearSolver {
     // it stopped; a reused hierarchy that fails is rebuilt once.
     const double b_norm = b.norm();
     bool fresh = !reuse;
+    Eigen::VectorXd x0;
+    if (reuse) x0 = x;  // the warm start, should a stale hierarchy diverge
     bool amg_set_up = reuse;
     int passes = 0;
+    int since_setup = 0;  // iterations with the hierarchy built in this solve
     for (;;) {
       t0 = Clock::now();
-      const int left = o_.max_iterations - r.iterations;
+      int left = o_.max_iterations - r.iterations;
+      // A reused hierarchy gets the iterations a fresh one would be allowed before it is
+      // judged stale: a shifted row numbering can otherwise cost 5-10x the iterations.
+      if (!fresh)
+        left = std::min(left, static_cast<int>(std::ceil(o_.reuse_factor * reference_iterations_)) + 2);
       const Pass p = run_krylov(amg_set_up, left, &r.setup_seconds);
       amg_set_up = true;
       r.solve_seconds += seconds_since(t0) - p.setup_seconds;
       r.iterations += p.iterations;
+      if (fresh) since_setup += p.iterations;
       std::copy_n(data_of(x_), n, x.data());
       r.residual = (b - A * x).norm() / b_norm;
       r.converged = std::isfinite(r.residual) && r.residual <= o_.tolerance;
       ++passes;
-      if (r.converged || !std::isfinite(r.residual)) break;
+      if (r.converged) break;
       if (!fresh) {  // a stale hierarchy: rebuild it and go on from the current x
+        if (!std::isfinite(r.residual)) {  // or from the warm start, if it diverged
+          x = x0;
+          std::copy_n(x0.data(), n, data_of(x_));
+        }
         t0 = Clock::now();
         build_amg(n);
         r.setup_seconds += seconds_since(t0);
@@ -161,11 +173,13 @@ class HypreSolver final : public LinearSolver {
         amg_set_up = false;
         continue;
       }
-      if (passes >= 3 || r.iterations >= o_.max_iterations || p.broke_down) break;
+      if (!std::isfinite(r.residual) || passes >= 3 || r.iterations >= o_.max_iterations ||
+          p.broke_down)
+        break;
     }
 
     if (fresh) {
-      reference_iterations_ = std::max(1, r.iterations);
+      reference_iterations_ = std::max(1, since_setup);
       rebuild_next_ = false;
     } else {
       rebuild_next_ = r.iterations > o_.reuse_factor * reference_iterations_;
