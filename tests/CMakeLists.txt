@@ -4,6 +4,7 @@ add_executable(isph_tests
   test_neighbours.cpp
   test_operators.cpp
   test_ppe.cpp
+  test_solvers.cpp
   test_cli.cpp
   test_physics.cpp
   test_paper_cases.cpp

@@ -1,0 +1,320 @@
+// The PPE linear solvers behind make_linear_solver: every configuration on one system,
+// hypre's AMG reuse, warm starts, and the [ppe] solver keys through the `isph` binary.
+#include <gtest/gtest.h>
+
+#include <Eigen/SVD>
+#include <Eigen/SparseLU>
+#include <cmath>
+#include <regex>
+#include <stdexcept>
+#include <string>
+#include <toml++/toml.h>
+#include <vector>
+
+#include "isph/cases/builder.hpp"
+#include "isph/ppe/assembly.hpp"
+#include "isph/ppe/linear_solver.hpp"
+#include "isph/sph/operators.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using isph::test::CommandResult;
+using isph::test::read_text;
+using isph::test::run_isph;
+using isph::test::TempDir;
+
+// The still-water PPE of tests/test_ppe.cpp (first step of Simulation, divergence source,
+// dt = 1e-3) for a tank `width` wide and 0.4 m deep at dx = 0.02.
+isph::PpeSystem still_water_system(double width = 0.4) {
+  const isph::Case c = isph::test::still_water_case(width, 0.4, 0.02, 0.6);
+  isph::BuiltCase built = isph::build_case(c);
+  const isph::CubicSpline kernel(c.smoothing_length());
+  isph::NeighbourList nbr;
+  isph::Particles& p = built.particles;
+  const double rho0 = c.fluid.rest_density;
+  const double dt = 1e-3;
+  nbr.build(p.position, p.active, p.n_rows(), kernel.support());
+  isph::summation_density(nbr, kernel, p.position, p.mass,
+                          std::span<double>(p.density.data(), p.n_rows()));
+  const double limit = c.ppe.free_surface_threshold * rho0;
+  for (std::size_t a = 0; a < p.n_rows(); ++a) p.free_surface[a] = p.density[a] < limit;
+  std::vector<isph::Vec2> u_star(p.size());
+  for (std::size_t a = 0; a < p.n_fluid; ++a) u_star[a] = dt * c.fluid.gravity;
+  std::vector<double> div(p.n_rows()), source(p.n_rows());
+  isph::velocity_divergence(nbr, kernel, {p.position, p.mass, p.density}, u_star, div);
+  for (std::size_t a = 0; a < p.n_rows(); ++a)
+    source[a] = isph::ppe_source(0.0, rho0, p.density[a], div[a], dt);
+  const double eta = c.ppe.eta_over_h * kernel.smoothing_length();
+  isph::PpeSystem sys;
+  isph::assemble_ppe({p, nbr, kernel, source, rho0, eta * eta, c.boundary.dummy_pressure,
+                      c.fluid.gravity},
+                     sys);
+  sys.matrix.makeCompressed();
+  return sys;
+}
+
+// ||b - Ax|| / ||b||, computed here rather than taken from the report.
+double residual_of(const isph::SparseMatrix& A, const Eigen::VectorXd& b, const Eigen::VectorXd& x) {
+  return (b - A * x).norm() / b.norm();
+}
+
+constexpr double kTolerance = 1e-10;
+
+struct Config {
+  std::string label;
+  isph::PpeParams params;
+};
+
+std::vector<Config> all_configs() {
+  isph::PpeParams base;
+  base.tolerance = kTolerance;
+  std::vector<Config> out;
+  auto add = [&](std::string label, isph::PpeSolver s, isph::Preconditioner pc, isph::Krylov k,
+                 int crossover) {
+    isph::PpeParams p = base;
+    p.solver = s;
+    p.preconditioner = pc;
+    p.krylov = k;
+    p.auto_crossover = crossover;
+    out.push_back({std::move(label), p});
+  };
+  using isph::Krylov;
+  using isph::PpeSolver;
+  using isph::Preconditioner;
+  add("eigen+jacobi", PpeSolver::eigen, Preconditioner::jacobi, Krylov::bicgstab, 1500);
+  add("eigen+ilut", PpeSolver::eigen, Preconditioner::ilut, Krylov::bicgstab, 1500);
+  add("hypre+bicgstab", PpeSolver::hypre, Preconditioner::jacobi, Krylov::bicgstab, 1500);
+  add("hypre+gmres", PpeSolver::hypre, Preconditioner::jacobi, Krylov::gmres, 1500);
+  add("auto->hypre", PpeSolver::automatic, Preconditioner::jacobi, Krylov::bicgstab, 0);
+  add("auto->eigen", PpeSolver::automatic, Preconditioner::jacobi, Krylov::bicgstab, 2000000000);
+  return out;
+}
+
+// Every configuration solves the same system from zero, then again from its own solution.
+class AllSolvers : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    sys_ = new isph::PpeSystem(still_water_system());
+    const isph::SparseMatrix& A = sys_->matrix;
+    const Eigen::MatrixXd dense(A);
+    const Eigen::VectorXd sv = Eigen::BDCSVD<Eigen::MatrixXd>(dense).singularValues();
+    cond_ = sv(0) / sv(sv.size() - 1);
+    Eigen::SparseLU<isph::SparseMatrix> lu(A);
+    exact_ = new Eigen::VectorXd(lu.solve(sys_->rhs));
+    for (const Config& c : all_configs()) {
+      Run r;
+      r.label = c.label;
+      auto solver = isph::make_linear_solver(c.params);
+      r.name = solver->name();
+      r.x = Eigen::VectorXd::Zero(A.rows());
+      r.cold = solver->solve(A, sys_->rhs, r.x);
+      r.cold_residual = residual_of(A, sys_->rhs, r.x);
+      Eigen::VectorXd again = r.x;
+      r.warm = solver->solve(A, sys_->rhs, again);
+      r.warm_residual = residual_of(A, sys_->rhs, again);
+      runs_.push_back(std::move(r));
+    }
+  }
+  static void TearDownTestSuite() {
+    delete sys_;
+    delete exact_;
+    sys_ = nullptr;
+    exact_ = nullptr;
+    runs_.clear();
+  }
+  struct Run {
+    std::string label, name;
+    Eigen::VectorXd x;
+    isph::SolveReport cold, warm;
+    double cold_residual = 0.0, warm_residual = 0.0;
+  };
+  static const Run& run(const std::string& label) {
+    for (const Run& r : runs_)
+      if (r.label == label) return r;
+    throw std::runtime_error("no run " + label);
+  }
+  static inline isph::PpeSystem* sys_ = nullptr;
+  static inline Eigen::VectorXd* exact_ = nullptr;
+  static inline double cond_ = 0.0;
+  static inline std::vector<Run> runs_;
+};
+
+TEST_F(AllSolvers, SystemIsTheStillWaterPpe) {
+  // Measured 440 unknowns: fluid and wet wall rows; free-surface rows (p = 0) and dummies
+  // are no unknowns.
+  EXPECT_EQ(sys_->matrix.rows(), 440);
+  EXPECT_EQ(sys_->anchored, 0);
+  EXPECT_GT(sys_->rhs.norm(), 0.0);
+  // 2-norm condition number from the dense SVD: measured 590.
+  EXPECT_GT(cond_, 1.0);
+  EXPECT_LT(cond_, 1e5);
+}
+
+TEST_F(AllSolvers, EachConvergesToTheTolerance) {
+  for (const Run& r : runs_) {
+    SCOPED_TRACE(r.label + " (" + r.name + ")");
+    EXPECT_TRUE(r.cold.converged);
+    EXPECT_GT(r.cold.iterations, 0);
+    EXPECT_LE(r.cold_residual, kTolerance);
+    // The reported residual is the true one (to rounding in the order of summation).
+    EXPECT_NEAR(r.cold.residual, r.cold_residual, 1e-3 * r.cold_residual + 1e-16);
+    EXPECT_TRUE(r.x.allFinite());
+  }
+}
+
+TEST_F(AllSolvers, SolutionsAgree) {
+  // Forward error: ||x - x*|| / ||x*|| <= cond(A) ||b - Ax|| / ||b|| <= cond(A) tol, so two
+  // solutions each meeting tol differ by at most 2 cond(A) tol relative to ||x*||. With the
+  // measured cond(A) = 590 and tol = 1e-10 that is 1.2e-7; the bound is taken from the
+  // cond(A) computed here (against the SparseLU solution: half of it). Measured: at most
+  // 5.1e-12 from the direct solution and 6.0e-12 between any two configurations (true
+  // residuals 5e-14 to 6.1e-11), so the bound holds with a factor 2e4 to spare.
+  const double bound = 2.0 * cond_ * kTolerance;
+  const double x_norm = exact_->norm();
+  for (const Run& r : runs_) {
+    SCOPED_TRACE(r.label);
+    EXPECT_LE((r.x - *exact_).norm() / x_norm, 0.5 * bound);
+    for (const Run& s : runs_) EXPECT_LE((r.x - s.x).norm() / x_norm, bound) << "vs " << s.label;
+  }
+}
+
+TEST_F(AllSolvers, AutoForcedEachWayIsThatSolver) {
+  // auto_crossover = 0 sends every system to hypre, a huge one to Eigen: the same iterations
+  // and the same x, bit for bit, as the solver named directly (both are deterministic).
+  const Run& to_hypre = run("auto->hypre");
+  const Run& hypre = run("hypre+bicgstab");
+  EXPECT_EQ(to_hypre.cold.iterations, hypre.cold.iterations);
+  EXPECT_EQ(to_hypre.x, hypre.x);
+  const Run& to_eigen = run("auto->eigen");
+  const Run& eigen = run("eigen+jacobi");
+  EXPECT_EQ(to_eigen.cold.iterations, eigen.cold.iterations);
+  EXPECT_EQ(to_eigen.x, eigen.x);
+  EXPECT_NE(to_hypre.name.find("auto"), std::string::npos);
+}
+
+TEST_F(AllSolvers, WarmStartFromTheSolutionTakesNoMoreIterations) {
+  // From the converged x the initial residual already meets the tolerance: measured 0
+  // iterations for all six configurations (from zero: 46 eigen jacobi, 2 eigen ilut,
+  // 5 hypre bicgstab, 9 hypre gmres). "Near zero" is allowed as at most 1 iteration.
+  for (const Run& r : runs_) {
+    SCOPED_TRACE(r.label);
+    EXPECT_TRUE(r.warm.converged);
+    EXPECT_LE(r.warm_residual, kTolerance);
+    EXPECT_LE(r.warm.iterations, r.cold.iterations);
+    EXPECT_LE(r.warm.iterations, 1);
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// hypre's AMG reuse.
+
+// A copy of A with every value scaled by 1 + eps sin(k), and b likewise: the same pattern
+// and size, slightly different values, as between two steps without reordering.
+isph::SparseMatrix perturbed(const isph::SparseMatrix& A, double eps) {
+  isph::SparseMatrix B = A;
+  for (Eigen::Index k = 0; k < B.nonZeros(); ++k)
+    B.valuePtr()[k] *= 1.0 + eps * std::sin(static_cast<double>(k));
+  return B;
+}
+
+TEST(HypreReuse, SameSizeReusesAndNewSizeRebuilds) {
+  const isph::PpeSystem sys = still_water_system(0.4);
+  const isph::PpeSystem other = still_water_system(0.3);
+  ASSERT_NE(sys.matrix.rows(), other.matrix.rows());
+  for (isph::Krylov k : {isph::Krylov::bicgstab, isph::Krylov::gmres}) {
+    SCOPED_TRACE(isph::to_string(k));
+    isph::PpeParams params;
+    params.solver = isph::PpeSolver::hypre;
+    params.krylov = k;
+    params.amg_reuse = true;
+    params.tolerance = kTolerance;
+    auto solver = isph::make_linear_solver(params);
+
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(sys.matrix.rows());
+    const isph::SolveReport first = solver->solve(sys.matrix, sys.rhs, x);
+    EXPECT_TRUE(first.converged);
+    EXPECT_FALSE(first.setup_reused);
+    EXPECT_LE(residual_of(sys.matrix, sys.rhs, x), kTolerance);
+
+    // Values perturbed by 1e-3: measured 5 -> 5 iterations (bicgstab), 9 -> 9 (gmres) on
+    // the reused hierarchy.
+    const isph::SparseMatrix A2 = perturbed(sys.matrix, 1e-3);
+    Eigen::VectorXd b2 = sys.rhs;
+    for (Eigen::Index i = 0; i < b2.size(); ++i) b2[i] *= 1.0 + 1e-3 * std::cos(static_cast<double>(i));
+    Eigen::VectorXd y = Eigen::VectorXd::Zero(A2.rows());
+    const isph::SolveReport second = solver->solve(A2, b2, y);
+    EXPECT_TRUE(second.converged);
+    EXPECT_TRUE(second.setup_reused);
+    EXPECT_LE(residual_of(A2, b2, y), kTolerance);
+    EXPECT_LE(second.iterations, 2 * first.iterations);
+
+    // Another size: the hierarchy is rebuilt.
+    Eigen::VectorXd z = Eigen::VectorXd::Zero(other.matrix.rows());
+    const isph::SolveReport third = solver->solve(other.matrix, other.rhs, z);
+    EXPECT_TRUE(third.converged);
+    EXPECT_FALSE(third.setup_reused);
+    EXPECT_LE(residual_of(other.matrix, other.rhs, z), kTolerance);
+  }
+}
+
+TEST(HypreReuse, OffMeansEverySolveSetsUp) {
+  const isph::PpeSystem sys = still_water_system(0.4);
+  isph::PpeParams params;
+  params.solver = isph::PpeSolver::hypre;
+  params.amg_reuse = false;
+  params.tolerance = kTolerance;
+  auto solver = isph::make_linear_solver(params);
+  for (int i = 0; i < 2; ++i) {
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(sys.matrix.rows());
+    const isph::SolveReport r = solver->solve(sys.matrix, sys.rhs, x);
+    EXPECT_TRUE(r.converged);
+    EXPECT_FALSE(r.setup_reused);
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// The [ppe] solver keys through the binary.
+
+fs::path hydrostatic_case() { return fs::path(ISPH_SOURCE_DIR) / "cases" / "hydrostatic.toml"; }
+
+TEST(SolverKeys, CheckAcceptsEachSolver) {
+  TempDir tmp;
+  for (const std::string s : {"hypre", "auto", "eigen"}) {
+    const CommandResult r =
+        run_isph({"check", hydrostatic_case().string(), "--set", "ppe.solver=" + s}, tmp.path());
+    EXPECT_EQ(r.exit_code, 0) << s << ": " << r.err;
+    if (r.exit_code != 0) continue;
+    // `isph check` prints a one-line summary, then the resolved case as TOML.
+    const auto eol = r.out.find('\n');
+    const toml::table t = toml::parse(r.out.substr(eol == std::string::npos ? 0 : eol + 1));
+    EXPECT_EQ(t["ppe"]["solver"].value<std::string>(), s) << r.out;
+  }
+}
+
+TEST(SolverKeys, CheckRejectsAnUnknownSolver) {
+  TempDir tmp;
+  const CommandResult r =
+      run_isph({"check", hydrostatic_case().string(), "--set", "ppe.solver=petsc"}, tmp.path());
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("ppe.solver"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("petsc"), std::string::npos) << r.err;
+}
+
+TEST(SolverKeys, ShortRunWithHypre) {
+  TempDir tmp;
+  const fs::path out = tmp / "out";
+  const CommandResult r = run_isph({"run", hydrostatic_case().string(), "--out", out.string(),
+                                    "--set", "ppe.solver=hypre", "--set", "time.max_steps=3"},
+                                   tmp.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string json = read_text(out / "run.json");
+  EXPECT_TRUE(std::regex_search(json, std::regex(R"("status"\s*:\s*"completed")"))) << json;
+  EXPECT_TRUE(std::regex_search(json, std::regex(R"("steps"\s*:\s*3\b)"))) << json;
+  EXPECT_TRUE(std::regex_search(
+      json, std::regex(R"("linear_solver"\s*:\s*"hypre-boomeramg-bicgstab")")))
+      << json.substr(0, 600);
+}
+
+}  // namespace
