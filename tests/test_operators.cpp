@@ -188,3 +188,23 @@ TEST(SphOperators, ViscousTermOfQuadraticVelocity) {
 }
 
 }  // namespace
+
+namespace {
+
+// Position divergence (Lee et al. 2008 free-surface criterion): 2 (1 + eps) inside, where
+// eps is the lattice bias of the first moment; well below 1.5 on the lattice's top row.
+TEST(Operators, PositionDivergenceSeesTheFreeSurface) {
+  const Lattice l;
+  std::vector<double> div(l.x.size());
+  isph::position_divergence(l.nbr, l.kernel, l.fields(), div);
+  const double expected = 2.0 * l.first_moment();
+  for (std::size_t a : l.interior) EXPECT_NEAR(div[a], expected, 1e-9) << "particle " << a;
+  // Top row, away from the side edges: half the support is missing.
+  for (int i = 5; i < l.n - 5; ++i) {
+    const std::size_t top = static_cast<std::size_t>((l.n - 1) * l.n + i);
+    EXPECT_LT(div[top], 1.5) << "top-row particle " << i;
+    EXPECT_GT(div[top], 0.5) << "top-row particle " << i;
+  }
+}
+
+}  // namespace

@@ -45,6 +45,9 @@ struct PpeParams {
   SourceTerm source_term = SourceTerm::mixed;
   double theta = 0.03;                   // weight of the density-invariant part (mixed only)
   double free_surface_threshold = 0.99;  // beta: rho* < beta rho0 is free surface
+  // 0 (off) or the threshold of the complementary criterion of Lee et al. (2008): a particle
+  // whose position divergence (2 inside a 2D fluid) is below it is free surface too.
+  double free_surface_position_divergence = 0.0;
   PpeSolver solver = PpeSolver::eigen;  // Jacobi-BiCGSTAB unless the case asks otherwise
   Preconditioner preconditioner = Preconditioner::jacobi;  // eigen only
   Krylov krylov = Krylov::bicgstab;      // hypre only

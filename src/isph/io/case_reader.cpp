@@ -327,6 +327,8 @@ Case read_case(const std::string& path, const std::vector<std::string>& override
         SourceTerm::mixed);
     c.ppe.theta = t.in_range("theta", 0.0, 1.0, 0.03);
     c.ppe.free_surface_threshold = t.in_range("free_surface_threshold", 0.5, 1.0, 0.99);
+    c.ppe.free_surface_position_divergence =
+        t.in_range("free_surface_position_divergence", 0.0, 2.0, 0.0);
     c.ppe.solver = t.choice<PpeSolver>(
         "solver", {{"auto", PpeSolver::automatic}, {"eigen", PpeSolver::eigen},
                    {"hypre", PpeSolver::hypre}},
@@ -512,6 +514,8 @@ toml::table case_to_table(const Case& c) {
   t.insert("ppe", toml::table{{"source_term", to_string(c.ppe.source_term)},
                               {"theta", c.ppe.theta},
                               {"free_surface_threshold", c.ppe.free_surface_threshold},
+                              {"free_surface_position_divergence",
+                               c.ppe.free_surface_position_divergence},
                               {"solver", to_string(c.ppe.solver)},
                               {"preconditioner", c.ppe.preconditioner == Preconditioner::ilut
                                                      ? "ilut"

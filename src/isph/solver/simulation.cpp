@@ -133,6 +133,15 @@ void Simulation::summation_density_and_free_surface() {
   const double limit = case_.ppe.free_surface_threshold * rho0;
   for (std::size_t a = 0; a < p_.n_rows(); ++a)
     p_.free_surface[a] = p_.active[a] && p_.density[a] < limit ? 1 : 0;
+  // Complementary criterion (optional): a layer squeezed to rho* >= beta rho0 still has a
+  // one-sided support, which the position divergence sees.
+  const double div_limit = case_.ppe.free_surface_position_divergence;
+  if (div_limit > 0.0) {
+    position_divergence(neighbours_.list(), kernel_, {p_.position, p_.mass, p_.density},
+                        std::span<double>(div_.data(), p_.n_rows()));
+    for (std::size_t a = 0; a < p_.n_rows(); ++a)
+      if (p_.active[a] && div_[a] < div_limit) p_.free_surface[a] = 1;
+  }
 }
 
 void Simulation::pressure_source(double dt) {

@@ -62,6 +62,20 @@ void pressure_gradient(const NeighbourList& nbr, const CubicSpline& kernel, SphF
   }
 }
 
+void position_divergence(const NeighbourList& nbr, const CubicSpline& kernel, SphFields f,
+                         std::span<double> out) {
+  const std::size_t n = std::min(nbr.n_rows(), out.size());
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < n; ++a) {
+    double sum = 0.0;
+    for (int b : nbr.of(a)) {
+      const Vec2 r_ab = f.position[a] - f.position[b];
+      sum += f.mass[b] / f.density[b] * dot(r_ab, kernel.gradient(r_ab, norm(r_ab)));
+    }
+    out[a] = -sum;
+  }
+}
+
 void pressure_laplacian(const NeighbourList& nbr, const CubicSpline& kernel, SphFields f,
                         std::span<const double> pressure, double eta2, std::span<double> out) {
   const std::size_t n = std::min(nbr.n_rows(), out.size());

@@ -45,6 +45,11 @@ inline double laplacian_coefficient(const CubicSpline& kernel, Vec2 r_ab, double
   return m_b * 8.0 / (s * s) * dot(r_ab, kernel.gradient(r_ab, r)) / (r * r + eta2);
 }
 
+// Divergence of position, -sum_b (m_b/rho_b) r_ab . grad_a W_ab: 2 inside a 2D fluid, lower
+// where the kernel support is cut by a free surface (Lee et al. 2008).
+void position_divergence(const NeighbourList& nbr, const CubicSpline& kernel, SphFields f,
+                         std::span<double> out);
+
 // Laplacian of Eq. 19 applied to a field p (used to verify the operator).
 void pressure_laplacian(const NeighbourList& nbr, const CubicSpline& kernel, SphFields f,
                         std::span<const double> pressure, double eta2, std::span<double> out);
