@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <map>
 #include <spawn.h>
 #include <sstream>
@@ -26,33 +27,46 @@ constexpr int kExitBadInput = 2;
 constexpr int kExitFailed = 3;
 
 // Reads a case and builds its particles, turning geometry errors into input errors.
+// A geometry error as bad input: the builder knows the key ("fluid_block[0]"), not the
+// line, so look the key up in the file.
+isph::InputError geometry_input_error(const std::string& file, const isph::GeometryError& e) {
+  std::string where = file;
+  try {
+    const toml::table root = toml::parse_file(file);
+    if (const toml::node* n = root.at_path(e.key).node(); n && n->source().begin.line > 0)
+      where = fmt::format("{}:{}", file, n->source().begin.line);
+  } catch (const toml::parse_error&) {
+  }
+  return isph::InputError(fmt::format("{}: {}: {}", where, e.key, e.what()));
+}
+
+// Reads a case and builds its particles once to check the geometry.
 isph::Case load(const std::string& file, const std::vector<std::string>& sets) {
   isph::Case c = isph::read_case(file, sets);
   try {
     isph::Simulation probe(c);
   } catch (const isph::GeometryError& e) {
-    // The builder knows the key ("fluid_block[0]"), not the line: look it up in the file.
-    std::string where = file;
-    try {
-      const toml::table root = toml::parse_file(file);
-      if (const toml::node* n = root.at_path(e.key).node(); n && n->source().begin.line > 0)
-        where = fmt::format("{}:{}", file, n->source().begin.line);
-    } catch (const toml::parse_error&) {
-    }
-    throw isph::InputError(fmt::format("{}: {}: {}", where, e.key, e.what()));
+    throw geometry_input_error(file, e);
   }
   return c;
 }
 
 int run(const std::string& file, const std::string& out, const std::vector<std::string>& sets,
         bool no_snapshots) {
-  const isph::Case c = load(file, sets);
+  // run_case builds the particles before it writes anything, so a geometry error there
+  // leaves the output folder untouched.
+  const isph::Case c = isph::read_case(file, sets);
   isph::RunOptions options;
   options.progress = isatty(STDERR_FILENO) != 0;
   options.snapshots = !no_snapshots;
   std::fprintf(stderr, "isph: %s (%s), output in %s\n", c.name.c_str(),
                isph::to_string(c.ppe.source_term).c_str(), out.c_str());
-  const isph::RunSummary s = isph::run_case(c, out, options);
+  isph::RunSummary s;
+  try {
+    s = isph::run_case(c, out, options);
+  } catch (const isph::GeometryError& e) {
+    throw geometry_input_error(file, e);
+  }
   if (!s.ok) {
     std::fprintf(stderr, "isph: simulation failed: %s\nisph: last good state (t = %.6g s, step %ld) "
                  "written to %s\n", s.error.c_str(), s.simulated_time, s.steps, out.c_str());
@@ -64,8 +78,14 @@ int run(const std::string& file, const std::string& out, const std::vector<std::
 }
 
 int check(const std::string& file, const std::vector<std::string>& sets) {
-  const isph::Case c = load(file, sets);
-  const isph::Simulation sim(c);
+  const isph::Case c = isph::read_case(file, sets);
+  std::unique_ptr<isph::Simulation> built;
+  try {
+    built = std::make_unique<isph::Simulation>(c);
+  } catch (const isph::GeometryError& e) {
+    throw geometry_input_error(file, e);
+  }
+  const isph::Simulation& sim = *built;
   const auto& p = sim.particles();
   std::cout << fmt::format("{}: {} fluid, {} wall, {} dummy particles; h = {:.4g} m\n", c.name,
                            p.n_fluid, p.n_wall, p.n_dummy, c.smoothing_length());
