@@ -36,6 +36,15 @@ double signed_distance_to_segment(const WallSegment& s, Vec2 p) {
   return dot(p - s.a, s.fluid_normal);
 }
 
+NearestSegment nearest_segment(const std::vector<WallSegment>& segments, Vec2 p) {
+  NearestSegment best{-1, std::numeric_limits<double>::infinity()};
+  for (std::size_t s = 0; s < segments.size(); ++s) {
+    const double d = distance_to_segment(segments[s], p);
+    if (d < best.distance) best = {static_cast<int>(s), d};
+  }
+  return best;
+}
+
 namespace {
 
 struct Builder {

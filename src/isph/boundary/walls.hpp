@@ -21,6 +21,13 @@ std::vector<WallSegment> wall_segments(const std::vector<WallSpec>& walls);
 double distance_to_segment(const WallSegment& s, Vec2 p);
 double signed_distance_to_segment(const WallSegment& s, Vec2 p);
 
+// The segment closest to p (index -1 and infinite distance when there is none).
+struct NearestSegment {
+  int index = -1;
+  double distance = 0.0;
+};
+NearestSegment nearest_segment(const std::vector<WallSegment>& segments, Vec2 p);
+
 struct BoundarySet {
   std::vector<Vec2> wall_position;
   std::vector<Vec2> wall_normal;

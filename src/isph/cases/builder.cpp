@@ -54,13 +54,9 @@ namespace {
 bool inside_walls(const std::vector<WallSegment>& segments, Vec2 p, double dx, Vec2 lo, Vec2 hi) {
   if (segments.empty()) return true;
   if (p.x < lo.x || p.x > hi.x || p.y < lo.y) return false;
-  double best = std::numeric_limits<double>::max();
-  const WallSegment* nearest = nullptr;
-  for (const auto& s : segments) {
-    const double d = distance_to_segment(s, p);
-    if (d < best) { best = d; nearest = &s; }
-  }
-  return best >= 0.5 * dx * (1.0 - 1e-9) && signed_distance_to_segment(*nearest, p) > 0.0;
+  const NearestSegment nearest = nearest_segment(segments, p);
+  return nearest.distance >= 0.5 * dx * (1.0 - 1e-9) &&
+         signed_distance_to_segment(segments[static_cast<std::size_t>(nearest.index)], p) > 0.0;
 }
 
 }  // namespace

@@ -12,12 +12,7 @@ WeightedSet probe_weights(const ProbeSpec& probe, std::size_t index, const Parti
                           const std::vector<WallSegment>& segments, const CubicSpline& kernel,
                           double spacing) {
   const std::string key = fmt::format("probe[{}]", index);
-  int nearest = -1;
-  double best = std::numeric_limits<double>::max();
-  for (std::size_t s = 0; s < segments.size(); ++s) {
-    const double d = distance_to_segment(segments[s], probe.position);
-    if (d < best) { best = d; nearest = static_cast<int>(s); }
-  }
+  const auto [nearest, best] = nearest_segment(segments, probe.position);
   if (nearest < 0 || best > spacing)
     throw GeometryError(key, fmt::format("probe '{}' at ({}, {}) is not on a wall (nearest wall "
                                          "line is {:.4g} m away)",

@@ -236,15 +236,11 @@ void Simulation::enforce_walls() {
     bool out = x.x < domain_lo_.x || x.y < domain_lo_.y || x.x > domain_hi_.x ||
                x.y > domain_hi_.y || !std::isfinite(x.x) || !std::isfinite(x.y);
     if (!out && !segments_.empty()) {
-      double best = std::numeric_limits<double>::max();
-      const WallSegment* nearest = nullptr;
-      for (const auto& s : segments_) {
-        const double d = distance_to_segment(s, x);
-        if (d < best) { best = d; nearest = &s; }
-      }
-      const double sd = signed_distance_to_segment(*nearest, x);
+      const WallSegment& nearest =
+          segments_[static_cast<std::size_t>(nearest_segment(segments_, x).index)];
+      const double sd = signed_distance_to_segment(nearest, x);
       if (guard && sd < guard_distance && sd > -behind - guard_distance) {
-        const Vec2 n = nearest->fluid_normal;
+        const Vec2 n = nearest.fluid_normal;
         x += (guard_distance - sd) * n;
         Vec2& u = p_.velocity[a];
         const double un = dot(u, n);
