@@ -39,23 +39,7 @@ struct StillWater {
   explicit StillWater(double dx = 0.02, double tolerance = 1e-10)
       : c(make_case(dx)), built(isph::build_case(c)), kernel(c.smoothing_length()) {
     isph::Particles& p = built.particles;
-    const double rho0 = c.fluid.rest_density;
-    const double dt = 1e-3;  // the solution does not depend on it: source and u* scale alike
-    nbr.build(p.position, p.active, p.n_rows(), kernel.support());
-    isph::summation_density(nbr, kernel, p.position, p.mass,
-                            std::span<double>(p.density.data(), p.n_rows()));
-    const double limit = c.ppe.free_surface_threshold * rho0;
-    for (std::size_t a = 0; a < p.n_rows(); ++a) p.free_surface[a] = p.density[a] < limit;
-    std::vector<Vec2> u_star(p.size());
-    for (std::size_t a = 0; a < p.n_fluid; ++a) u_star[a] = dt * c.fluid.gravity;
-    std::vector<double> div(p.n_rows()), source(p.n_rows());
-    isph::velocity_divergence(nbr, kernel, {p.position, p.mass, p.density}, u_star, div);
-    for (std::size_t a = 0; a < p.n_rows(); ++a)
-      source[a] = isph::ppe_source(0.0, rho0, p.density[a], div[a], dt);
-    const double eta = c.ppe.eta_over_h * kernel.smoothing_length();
-    isph::assemble_ppe({p, nbr, kernel, source, rho0, eta * eta, c.boundary.dummy_pressure,
-                        c.fluid.gravity},
-                       sys);
+    isph::test::assemble_still_water_ppe(c, p, kernel, nbr, sys);
     c.ppe.tolerance = tolerance;
     auto solver = isph::make_linear_solver(c.ppe);
     x = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(sys.particle_of.size()));

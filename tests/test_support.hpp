@@ -12,6 +12,10 @@
 #include <vector>
 
 #include "isph/cases/case.hpp"
+#include "isph/kernel/cubic_spline.hpp"
+#include "isph/neighbours/neighbour_list.hpp"
+#include "isph/ppe/assembly.hpp"
+#include "isph/sph/operators.hpp"
 
 namespace isph::test {
 
@@ -107,6 +111,31 @@ inline Case still_water_case(double width, double depth, double dx, double wall_
   w.fluid_side = FluidSide::left;
   c.walls.push_back(w);
   return c;
+}
+
+// The PPE of the first step of still water, as Simulation assembles it: summation density,
+// free surface by rho < beta rho0, u* = g dt for fluid particles (walls at rest) and the
+// divergence source. With dt = 1e-3; the solution does not depend on it (source and u* scale
+// alike). Fills the particles' densities and free-surface flags and the neighbour list.
+inline void assemble_still_water_ppe(const Case& c, Particles& p, const CubicSpline& kernel,
+                                     NeighbourList& nbr, PpeSystem& sys) {
+  const double rho0 = c.fluid.rest_density;
+  const double dt = 1e-3;
+  nbr.build(p.position, p.active, p.n_rows(), kernel.support());
+  summation_density(nbr, kernel, p.position, p.mass,
+                    std::span<double>(p.density.data(), p.n_rows()));
+  const double limit = c.ppe.free_surface_threshold * rho0;
+  for (std::size_t a = 0; a < p.n_rows(); ++a) p.free_surface[a] = p.density[a] < limit;
+  std::vector<Vec2> u_star(p.size());
+  for (std::size_t a = 0; a < p.n_fluid; ++a) u_star[a] = dt * c.fluid.gravity;
+  std::vector<double> div(p.n_rows()), source(p.n_rows());
+  velocity_divergence(nbr, kernel, {p.position, p.mass, p.density}, u_star, div);
+  for (std::size_t a = 0; a < p.n_rows(); ++a)
+    source[a] = ppe_source(0.0, rho0, p.density[a], div[a], dt);
+  const double eta = c.ppe.eta_over_h * kernel.smoothing_length();
+  assemble_ppe({p, nbr, kernel, source, rho0, eta * eta, c.boundary.dummy_pressure,
+                c.fluid.gravity},
+               sys);
 }
 
 }  // namespace isph::test
