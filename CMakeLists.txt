@@ -26,6 +26,7 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 
 add_library(isph_core
   src/isph/neighbours/neighbour_list.cpp
+  src/isph/sph/kernel_pairs.cpp
   src/isph/sph/operators.cpp
   src/isph/boundary/walls.cpp
   src/isph/cases/builder.cpp

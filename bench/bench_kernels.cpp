@@ -65,7 +65,7 @@ struct State {
     nbr.build(p.position, p.active, p.n_rows(), radius);
     density();
     div.assign(p.n_rows(), 0.0);
-    velocity_divergence(nbr, kernel, {p.position, p.mass, p.density}, u_star, div);
+    velocity_divergence(pairs, {p.position, p.mass, p.density}, u_star, div);
     source.assign(p.n_rows(), 0.0);
     for (std::size_t a = 0; a < p.n_rows(); ++a)
       source[a] = ppe_source(c.ppe.density_weight(), rho0(), p.density[a], div[a], kDt);
@@ -77,15 +77,14 @@ struct State {
     return eta * eta;
   }
   void density() {
-    summation_density(nbr, kernel, p.position, p.mass,
-                      std::span<double>(p.density.data(), p.n_rows()));
+    pairs.build(nbr, kernel, p.position, p.mass, std::span<double>(p.density.data(), p.n_rows()));
     for (std::size_t d = p.first_dummy(); d < p.size(); ++d) p.density[d] = rho0();
     const double limit = c.ppe.free_surface_threshold * rho0();
     for (std::size_t a = 0; a < p.n_rows(); ++a)
       p.free_surface[a] = p.active[a] && p.density[a] < limit ? 1 : 0;
   }
   void assemble() {
-    assemble_ppe({p, nbr, kernel, source, rho0(), eta2(), c.boundary.dummy_pressure,
+    assemble_ppe({p, pairs, source, rho0(), eta2(), c.boundary.dummy_pressure,
                   c.fluid.gravity},
                  sys);
   }
@@ -95,6 +94,7 @@ struct State {
   Particles p;
   double radius = 0.0;
   NeighbourList nbr;
+  KernelPairs pairs;
   std::vector<Vec2> u_star;
   std::vector<double> div, source;
   PpeSystem sys;
@@ -132,14 +132,19 @@ void BM_NeighbourBuild(benchmark::State& bs, long n) {
   bs.SetItemsProcessed(bs.iterations() * static_cast<long>(s.p.n_rows()));
 }
 
-void BM_SummationDensity(benchmark::State& bs, long n) {
+// The kernel pairs of one position set with the summation density (Eq. 16) from them: the
+// one kernel evaluation per pair that every operator of the step then reads.
+void BM_KernelPairsAndDensity(benchmark::State& bs, long n) {
   State& s = state(n);
+  KernelPairs pairs;
   std::vector<double> out(s.p.n_rows());
   for (auto _ : bs) {
-    summation_density(s.nbr, s.kernel, s.p.position, s.p.mass, out);
+    pairs.build(s.nbr, s.kernel, s.p.position, s.p.mass, out);
     benchmark::DoNotOptimize(out.data());
   }
   size_counters(bs, s);
+  bs.counters["pairs_per_row"] =
+      static_cast<double>(pairs.n_pairs()) / static_cast<double>(s.p.n_rows());
   bs.SetItemsProcessed(bs.iterations() * static_cast<long>(s.p.n_rows()));
 }
 
@@ -411,7 +416,7 @@ void register_all() {
           ->UseRealTime();
     };
     reg("neighbour_build", [n](benchmark::State& s) { BM_NeighbourBuild(s, n); });
-    reg("summation_density", [n](benchmark::State& s) { BM_SummationDensity(s, n); });
+    reg("kernel_pairs_and_density", [n](benchmark::State& s) { BM_KernelPairsAndDensity(s, n); });
     reg("ppe_assembly", [n](benchmark::State& s) { BM_PpeAssembly(s, n); });
     reg("ppe_solve_eigen_jacobi", [n](benchmark::State& s) { BM_SolveEigenJacobi(s, n); });
     reg("ppe_solve_eigen_ilut", [n](benchmark::State& s) { BM_SolveEigenIlut(s, n); });

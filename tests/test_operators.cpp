@@ -26,6 +26,7 @@ struct Lattice {
   std::vector<double> mass, density;
   std::vector<std::size_t> interior;  // particles more than 2h from the lattice edge
   isph::NeighbourList nbr;
+  isph::KernelPairs pairs;
 
   Lattice() {
     double lattice_sum = 0.0;
@@ -43,6 +44,7 @@ struct Lattice {
     std::vector<std::uint8_t> active(x.size(), 1);
     // Radius with a Verlet skin, as Simulation builds it: operators must ignore r >= 2h.
     nbr.build(x, active, x.size(), kernel.support() + 0.3 * kernel.smoothing_length());
+    pairs.build(nbr, kernel, x);
   }
   isph::SphFields fields() const { return {x, mass, density}; }
   // (1 + eps): the xx entry of sum_b (m_b/rho0) (r_b - r_a) (x) grad_a W_ab over the
@@ -65,7 +67,8 @@ TEST(SphOperators, LatticeSetup) {
   EXPECT_EQ(L.interior.size(), 18u * 18u);
   // The calibration: interior summation density is rho0 to rounding (Eq. 16).
   std::vector<double> rho(L.x.size());
-  isph::summation_density(L.nbr, L.kernel, L.x, L.mass, rho);
+  isph::KernelPairs pairs;
+  pairs.build(L.nbr, L.kernel, L.x, L.mass, rho);
   // Tolerance 1e-9 kg/m^3 (1e-12 relative): rounding of a sum of ~20 terms.
   for (std::size_t a : L.interior) EXPECT_NEAR(rho[a], Lattice::rho0, 1e-9) << a;
 }
@@ -98,7 +101,7 @@ TEST(SphOperators, PressureGradientOfLinearField) {
   std::vector<double> p(L.x.size());
   for (std::size_t a = 0; a < L.x.size(); ++a) p[a] = p0 + dot(G, L.x[a]);
   std::vector<Vec2> out(L.x.size());
-  isph::pressure_gradient(L.nbr, L.kernel, L.fields(), p, out);
+  isph::pressure_gradient(L.pairs, L.fields(), p, out);
   const Vec2 exact = (1.0 / Lattice::rho0) * G;
   const Vec2 lattice = L.first_moment() * exact;
   double worst_exact = 0.0, worst_lattice = 0.0;
@@ -118,7 +121,7 @@ TEST(SphOperators, PressureGradientEdgeParticlesAreNotExact) {
   std::vector<double> p(L.x.size());
   for (std::size_t a = 0; a < L.x.size(); ++a) p[a] = 2.0e4 + dot(G, L.x[a]);
   std::vector<Vec2> out(L.x.size());
-  isph::pressure_gradient(L.nbr, L.kernel, L.fields(), p, out);
+  isph::pressure_gradient(L.pairs, L.fields(), p, out);
   const Vec2 exact = (1.0 / Lattice::rho0) * G;
   EXPECT_GT(isph::norm(out[0] - exact) / isph::norm(exact), 10.0);
 }
@@ -134,7 +137,7 @@ TEST(SphOperators, VelocityDivergenceOfLinearField) {
     u[a] = Vec2{0.4 + Jxx * r.x + Jxy * r.y, -1.1 + Jyx * r.x + Jyy * r.y};
   }
   std::vector<double> out(L.x.size());
-  isph::velocity_divergence(L.nbr, L.kernel, L.fields(), u, out);
+  isph::velocity_divergence(L.pairs, L.fields(), u, out);
   const double exact = Jxx + Jyy;
   double worst_exact = 0.0, worst_lattice = 0.0;
   for (std::size_t a : L.interior) {
@@ -161,7 +164,7 @@ TEST(SphOperators, PressureLaplacianOfQuadraticField) {
   for (std::size_t a = 0; a < L.x.size(); ++a) p[a] = L.x[a].x * L.x[a].x + L.x[a].y * L.x[a].y;
   const double eta = 0.1 * L.kernel.smoothing_length();
   std::vector<double> out(L.x.size());
-  isph::pressure_laplacian(L.nbr, L.kernel, L.fields(), p, eta * eta, out);
+  isph::pressure_laplacian(L.pairs, L.fields(), p, eta * eta, out);
   const double exact = 4.0 / Lattice::rho0;  // div(1/rho grad p) with rho = rho0
   double worst = 0.0;
   for (std::size_t a : L.interior) worst = std::max(worst, std::abs(out[a] - exact) / exact);
@@ -179,7 +182,7 @@ TEST(SphOperators, ViscousTermOfQuadraticVelocity) {
   const double nu = 1e-3;  // m^2/s; Eq. 20 is linear in nu
   const double eta = 0.1 * L.kernel.smoothing_length();
   std::vector<Vec2> out(L.x.size());
-  isph::viscous_acceleration(L.nbr, L.kernel, L.fields(), u, nu, eta * eta, out);
+  isph::viscous_acceleration(L.pairs, L.fields(), u, nu, eta * eta, out);
   const Vec2 exact{2.0 * nu, 4.0 * nu};
   double worst = 0.0;
   for (std::size_t a : L.interior)
@@ -196,7 +199,7 @@ namespace {
 TEST(Operators, PositionDivergenceSeesTheFreeSurface) {
   const Lattice l;
   std::vector<double> div(l.x.size());
-  isph::position_divergence(l.nbr, l.kernel, l.fields(), div);
+  isph::position_divergence(l.pairs, l.fields(), div);
   const double expected = 2.0 * l.first_moment();
   for (std::size_t a : l.interior) EXPECT_NEAR(div[a], expected, 1e-9) << "particle " << a;
   // Top row, away from the side edges: half the support is missing.

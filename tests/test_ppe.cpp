@@ -175,6 +175,7 @@ struct Groups {
   isph::Particles p;
   isph::CubicSpline kernel{1.3 * 0.02};
   isph::NeighbourList nbr;
+  isph::KernelPairs pairs;
   std::vector<double> source;
 
   // An n x m lattice at `origin`; `open` gives the top row p = 0 (free surface).
@@ -197,13 +198,14 @@ struct Groups {
       p.density[a] = 1000.0;
     }
     nbr.build(p.position, p.active, p.n_rows(), kernel.support());
+    pairs.build(nbr, kernel, p.position);
     source.assign(p.size(), 0.0);
     for (std::size_t a = 0; a < p.size(); ++a) source[a] = 1.0 + 0.1 * static_cast<double>(a % 7);
   }
   isph::PpeSystem assemble() const {
     isph::PpeSystem sys;
     const double eta = 0.1 * kernel.smoothing_length();
-    isph::assemble_ppe({p, nbr, kernel, source, 1000.0, eta * eta, isph::DummyPressure::wall,
+    isph::assemble_ppe({p, pairs, source, 1000.0, eta * eta, isph::DummyPressure::wall,
                         {0.0, -9.81}},
                        sys);
     return sys;
@@ -211,12 +213,14 @@ struct Groups {
 };
 
 // Rows that read p_i = 0: a lone unit diagonal and rhs 0 (anchored, or no neighbour at all),
-// counted for the particles [first, last).
-int pinned_rows(const isph::PpeSystem& sys, std::size_t first, std::size_t last) {
+// counted for the particles [first, last) that are not on the free surface (whose rows are
+// p = 0 by definition).
+int pinned_rows(const isph::PpeSystem& sys, const isph::Particles& p, std::size_t first,
+                std::size_t last) {
   int pinned = 0;
   for (std::size_t a = first; a < last; ++a) {
     const int i = sys.unknown_of[a];
-    if (i < 0) continue;
+    if (i < 0 || p.free_surface[a]) continue;
     int entries = 0;
     bool unit_diagonal = false;
     for (isph::SparseMatrix::InnerIterator it(sys.matrix, i); it; ++it) {
@@ -239,10 +243,10 @@ TEST(Ppe, DetachedGroupsAreAnchoredNotSingular) {
   g.finish();
   const isph::PpeSystem sys = g.assemble();
   EXPECT_EQ(sys.anchored, 2);  // one per closed blob; the lone row is p = 0 already
-  EXPECT_EQ(pinned_rows(sys, 0, 30), 0);
-  EXPECT_EQ(pinned_rows(sys, 30, 39), 1);
-  EXPECT_EQ(pinned_rows(sys, 39, 47), 1);
-  EXPECT_EQ(pinned_rows(sys, 47, 48), 1);
+  EXPECT_EQ(pinned_rows(sys, g.p, 0, 30), 0);
+  EXPECT_EQ(pinned_rows(sys, g.p, 30, 39), 1);
+  EXPECT_EQ(pinned_rows(sys, g.p, 39, 47), 1);
+  EXPECT_EQ(pinned_rows(sys, g.p, 47, 48), 1);
   isph::PpeParams params;
   params.tolerance = 1e-10;
   auto solver = isph::make_linear_solver(params);

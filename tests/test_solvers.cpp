@@ -125,9 +125,10 @@ class AllSolvers : public ::testing::Test {
 };
 
 TEST_F(AllSolvers, SystemIsTheStillWaterPpe) {
-  // Measured 440 unknowns: fluid and wet wall rows; free-surface rows (p = 0) and dummies
-  // are no unknowns.
-  EXPECT_EQ(sys_->matrix.rows(), 440);
+  // One row per fluid and wall particle (482); measured 440 unknowns: fluid and wet wall
+  // rows; the 42 free-surface rows read p = 0 and dummies have no row.
+  EXPECT_EQ(sys_->matrix.rows(), 482);
+  EXPECT_EQ(sys_->matrix.rows() - sys_->free_surface_rows, 440);
   EXPECT_EQ(sys_->anchored, 0);
   EXPECT_GT(sys_->rhs.norm(), 0.0);
   // 2-norm condition number from the dense SVD: measured 590.

@@ -122,18 +122,18 @@ inline void assemble_still_water_ppe(const Case& c, Particles& p, const CubicSpl
   const double rho0 = c.fluid.rest_density;
   const double dt = 1e-3;
   nbr.build(p.position, p.active, p.n_rows(), kernel.support());
-  summation_density(nbr, kernel, p.position, p.mass,
-                    std::span<double>(p.density.data(), p.n_rows()));
+  KernelPairs pairs;
+  pairs.build(nbr, kernel, p.position, p.mass, std::span<double>(p.density.data(), p.n_rows()));
   const double limit = c.ppe.free_surface_threshold * rho0;
   for (std::size_t a = 0; a < p.n_rows(); ++a) p.free_surface[a] = p.density[a] < limit;
   std::vector<Vec2> u_star(p.size());
   for (std::size_t a = 0; a < p.n_fluid; ++a) u_star[a] = dt * c.fluid.gravity;
   std::vector<double> div(p.n_rows()), source(p.n_rows());
-  velocity_divergence(nbr, kernel, {p.position, p.mass, p.density}, u_star, div);
+  velocity_divergence(pairs, {p.position, p.mass, p.density}, u_star, div);
   for (std::size_t a = 0; a < p.n_rows(); ++a)
     source[a] = ppe_source(0.0, rho0, p.density[a], div[a], dt);
   const double eta = c.ppe.eta_over_h * kernel.smoothing_length();
-  assemble_ppe({p, nbr, kernel, source, rho0, eta * eta, c.boundary.dummy_pressure,
+  assemble_ppe({p, pairs, source, rho0, eta * eta, c.boundary.dummy_pressure,
                 c.fluid.gravity},
                sys);
 }

@@ -92,16 +92,21 @@ int anchor_detached_groups(PpeSystem& sys, std::vector<std::uint8_t>& chained) {
 
 void assemble_ppe(const PpeAssemblyInput& in, PpeSystem& sys) {
   const Particles& p = in.particles;
-  const NeighbourList& nbr = in.neighbours;
+  const KernelPairs& pairs = in.pairs;
   const std::size_t n_rows = p.n_rows();
 
   sys.unknown_of.assign(n_rows, -1);
+  sys.previous_particle_of.swap(sys.particle_of);
   sys.particle_of.clear();
+  int free_surface_rows = 0;
   for (std::size_t a = 0; a < n_rows; ++a)
-    if (p.active[a] && !p.free_surface[a]) {
+    if (p.active[a]) {
       sys.unknown_of[a] = static_cast<int>(sys.particle_of.size());
       sys.particle_of.push_back(static_cast<int>(a));
+      free_surface_rows += p.free_surface[a] ? 1 : 0;
     }
+  sys.renumbered = sys.particle_of != sys.previous_particle_of;
+  sys.free_surface_rows = free_surface_rows;
   const int n = static_cast<int>(sys.particle_of.size());
   sys.rhs.resize(n);
 
@@ -109,7 +114,8 @@ void assemble_ppe(const PpeAssemblyInput& in, PpeSystem& sys) {
   sys.row_start.resize(static_cast<std::size_t>(n) + 1);
   sys.row_start[0] = 0;
   for (int i = 0; i < n; ++i)
-    sys.row_start[i + 1] = sys.row_start[i] + static_cast<int>(nbr.of(sys.particle_of[i]).size()) + 1;
+    sys.row_start[i + 1] = sys.row_start[i] + pairs.end(static_cast<std::size_t>(sys.particle_of[i])) -
+                             pairs.begin(static_cast<std::size_t>(sys.particle_of[i])) + 1;
   sys.row_cols.resize(static_cast<std::size_t>(sys.row_start[n]));
   sys.row_vals.resize(static_cast<std::size_t>(sys.row_start[n]));
   std::vector<int>& row_nnz = sys.row_nnz;
@@ -122,16 +128,22 @@ void assemble_ppe(const PpeAssemblyInput& in, PpeSystem& sys) {
     const int a = sys.particle_of[i];
     int* cols = sys.row_cols.data() + sys.row_start[i];
     double* vals = sys.row_vals.data() + sys.row_start[i];
+    if (p.free_surface[a]) {  // p_a = 0
+      cols[0] = i;
+      vals[0] = 1.0;
+      row_nnz[static_cast<std::size_t>(i)] = 1;
+      sys.rhs[i] = 0.0;
+      chained[static_cast<std::size_t>(i)] = 1;
+      continue;
+    }
     int m = 0;
     double diag = 0.0, rhs = -in.source[static_cast<std::size_t>(a)], offsum = 0.0;
     const double rho_a = p.density[a];
-    for (int b : nbr.of(static_cast<std::size_t>(a))) {
+    for (int k = pairs.begin(static_cast<std::size_t>(a)); k < pairs.end(static_cast<std::size_t>(a)); ++k) {
+      const int b = pairs.neighbour(k);
       if (b == a) continue;
-      const Vec2 r_ab = p.position[a] - p.position[b];
-      const double r = norm(r_ab);
-      if (r >= in.kernel.support()) continue;
-      const double c = -laplacian_coefficient(in.kernel, r_ab, r, p.mass[b], rho_a, p.density[b],
-                                              in.eta2);
+      const double c = -laplacian_coefficient(pairs.factor(k), norm2(p.position[a] - p.position[b]),
+                                              p.mass[b], rho_a, p.density[b], in.eta2);
       int j = b;  // the particle whose pressure p_b is
       if (p.kind[b] == Kind::dummy) {
         j = p.owner[b];
@@ -141,7 +153,7 @@ void assemble_ppe(const PpeAssemblyInput& in, PpeSystem& sys) {
       if (j == a) continue;  // p_a - p_a: no contribution
       diag += c;
       const int col = sys.unknown_of[j];
-      if (col < 0) continue;  // p_j = 0
+      if (col < 0 || p.free_surface[j]) continue;  // p_j = 0
       cols[m] = col;
       vals[m] = -c;
       offsum += c;

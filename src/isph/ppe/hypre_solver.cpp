@@ -187,7 +187,12 @@ class HypreSolver final : public LinearSolver {
     return r;
   }
 
-  std::string name() const override { return "hypre-boomeramg-" + to_string(o_.krylov); }
+  std::string name() const override {
+    return fmt::format("hypre-{}-{}",
+                       o_.preconditioner == HyprePreconditioner::ilu ? "ilu" : "boomeramg",
+                       to_string(o_.krylov));
+  }
+  void numbering_changed() override { rebuild_next_ = true; }
 
  private:
   struct Pass {
@@ -213,6 +218,17 @@ class HypreSolver final : public LinearSolver {
 
   void build_amg(int n) {
     destroy_amg();
+    amg_rows_ = n;
+    amg_is_ilu_ = o_.preconditioner == HyprePreconditioner::ilu;
+    if (amg_is_ilu_) {
+      HYPRE_ILUCreate(&amg_);
+      HYPRE_ILUSetType(amg_, 0);  // ILU(k) (block Jacobi across ranks; one rank here)
+      HYPRE_ILUSetLevelOfFill(amg_, o_.ilu_fill);
+      HYPRE_ILUSetMaxIter(amg_, 1);
+      HYPRE_ILUSetTol(amg_, 0.0);
+      HYPRE_ILUSetPrintLevel(amg_, 0);
+      return;
+    }
     HYPRE_BoomerAMGCreate(&amg_);
     HYPRE_BoomerAMGSetPrintLevel(amg_, 0);
     HYPRE_BoomerAMGSetMaxIter(amg_, 1);  // one V-cycle per preconditioner application
@@ -229,7 +245,6 @@ class HypreSolver final : public LinearSolver {
     HYPRE_BoomerAMGSetCycleRelaxType(amg_, 4, 2);
     HYPRE_BoomerAMGSetCycleRelaxType(amg_, 9, 3);
     HYPRE_BoomerAMGSetNumSweeps(amg_, 1);
-    amg_rows_ = n;
   }
 
   // One Krylov pass from the current x_, preconditioned by the AMG hierarchy (set up first
@@ -237,9 +252,12 @@ class HypreSolver final : public LinearSolver {
   Pass run_krylov(bool amg_set_up, int max_iterations, double* setup_seconds) {
     Pass p;
     HYPRE_Solver k = nullptr;
+    const bool ilu = o_.preconditioner == HyprePreconditioner::ilu;
     auto setup_fn = amg_set_up ? reinterpret_cast<HYPRE_PtrToParSolverFcn>(keep_setup)
+                    : ilu      ? reinterpret_cast<HYPRE_PtrToParSolverFcn>(HYPRE_ILUSetup)
                                : reinterpret_cast<HYPRE_PtrToParSolverFcn>(HYPRE_BoomerAMGSetup);
-    auto solve_fn = reinterpret_cast<HYPRE_PtrToParSolverFcn>(HYPRE_BoomerAMGSolve);
+    auto solve_fn = ilu ? reinterpret_cast<HYPRE_PtrToParSolverFcn>(HYPRE_ILUSolve)
+                        : reinterpret_cast<HYPRE_PtrToParSolverFcn>(HYPRE_BoomerAMGSolve);
     auto A = reinterpret_cast<HYPRE_ParCSRMatrix>(A_);
     auto b = reinterpret_cast<HYPRE_ParVector>(b_);
     auto x = reinterpret_cast<HYPRE_ParVector>(x_);
@@ -276,7 +294,8 @@ class HypreSolver final : public LinearSolver {
   }
 
   void destroy_amg() {
-    if (amg_) HYPRE_BoomerAMGDestroy(amg_);
+    if (amg_ && amg_is_ilu_) HYPRE_ILUDestroy(amg_);
+    else if (amg_) HYPRE_BoomerAMGDestroy(amg_);
     amg_ = nullptr;
     amg_rows_ = -1;
   }
@@ -296,6 +315,7 @@ class HypreSolver final : public LinearSolver {
   int rows_ = -1;
   HYPRE_Solver amg_ = nullptr;
   int amg_rows_ = -1;
+  bool amg_is_ilu_ = false;
   int reference_iterations_ = 1;
   bool rebuild_next_ = false;
 };

@@ -12,8 +12,12 @@ namespace isph {
 // MPI_Finalize with atexit when it was this call that initialised MPI. Safe to call often.
 void ensure_hypre_initialised();
 
+enum class HyprePreconditioner { amg, ilu };
+
 struct HypreOptions {
   Krylov krylov = Krylov::bicgstab;
+  HyprePreconditioner preconditioner = HyprePreconditioner::amg;
+  int ilu_fill = 0;  // level of fill k of ILU(k)
   double tolerance = 1e-8;  // ||b - Ax|| / ||b||
   int max_iterations = 2000;
   // Keep the AMG hierarchy of an earlier matrix of the same size as the preconditioner while

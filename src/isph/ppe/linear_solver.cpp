@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <fmt/format.h>
 
 #include "isph/ppe/hypre_solver.hpp"
@@ -70,6 +71,14 @@ HypreOptions hypre_options(const PpeParams& params) {
   o.tolerance = params.tolerance;
   o.max_iterations = params.max_iterations;
   o.reuse_setup = params.amg_reuse;
+  if (const char* e = std::getenv("ISPH_HYPRE_ILU")) {
+    o.preconditioner = HyprePreconditioner::ilu;
+    o.ilu_fill = std::atoi(e);
+  }
+  if (const char* e = std::getenv("ISPH_REUSE_FACTOR")) o.reuse_factor = std::atof(e);
+  if (const char* e = std::getenv("ISPH_AMG_THETA")) o.strong_threshold = std::atof(e);
+  if (const char* e = std::getenv("ISPH_AMG_AGG")) o.aggressive_levels = std::atoi(e);
+  if (const char* e = std::getenv("ISPH_AMG_PMAX")) o.p_max_elements = std::atoi(e);
   return o;
 }
 
@@ -89,6 +98,9 @@ class AutoSolver final : public LinearSolver {
     if (!use_hypre_) return eigen_->solve(A, b, x);
     if (!hypre_) hypre_ = make_hypre_solver(hypre_options(params_));
     return hypre_->solve(A, b, x);
+  }
+  void numbering_changed() override {
+    if (hypre_) hypre_->numbering_changed();
   }
   std::string name() const override {
     return fmt::format("auto ({} below {} unknowns, else hypre-boomeramg-{})", eigen_->name(),

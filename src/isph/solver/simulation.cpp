@@ -75,7 +75,6 @@ Simulation::Simulation(const Case& c)
 
   // Initial state: densities and free surface on the initial lattice, so snapshots and the
   // first viscous term see consistent values.
-  neighbours_.ensure(p_.position, p_.active, p_.n_rows());
   summation_density_and_free_surface();
   for (std::size_t a = 0; a < p_.n_fluid; ++a)
     p_.density_error[a] =
@@ -101,13 +100,15 @@ double Simulation::time_step() const {
 
 // Eqs. 3-5: u* = u_t + (g + nu lap u_t) dt, r* = r_t + u* dt.
 void Simulation::predict(double dt) {
-  {
+  if (!pairs_current_) {
     StageTimer timer(times_.neighbours);
     neighbours_.ensure(p_.position, p_.active, p_.n_rows());
+    pairs_.build(neighbours_.list(), kernel_, p_.position);
   }
+  pairs_current_ = false;  // the positions move to r* below
   StageTimer timer(times_.correction);
   const double eta = case_.ppe.eta_over_h * kernel_.smoothing_length();
-  viscous_acceleration(neighbours_.list(), kernel_, {p_.position, p_.mass, p_.density},
+  viscous_acceleration(pairs_, {p_.position, p_.mass, p_.density},
                        p_.velocity, case_.fluid.viscosity, eta * eta,
                        std::span<Vec2>(acc_.data(), p_.n_fluid));
   const Vec2 g = case_.fluid.gravity;
@@ -126,8 +127,9 @@ void Simulation::summation_density_and_free_surface() {
     neighbours_.ensure(p_.position, p_.active, p_.n_rows());
   }
   StageTimer timer(times_.density);
-  summation_density(neighbours_.list(), kernel_, p_.position, p_.mass,
-                    std::span<double>(p_.density.data(), p_.n_rows()));
+  pairs_.build(neighbours_.list(), kernel_, p_.position, p_.mass,
+               std::span<double>(p_.density.data(), p_.n_rows()));
+  pairs_current_ = true;
   const double rho0 = case_.fluid.rest_density;
   for (std::size_t d = p_.first_dummy(); d < p_.size(); ++d) p_.density[d] = rho0;
   const double limit = case_.ppe.free_surface_threshold * rho0;
@@ -137,7 +139,7 @@ void Simulation::summation_density_and_free_surface() {
   // one-sided support, which the position divergence sees.
   const double div_limit = case_.ppe.free_surface_position_divergence;
   if (div_limit > 0.0) {
-    position_divergence(neighbours_.list(), kernel_, {p_.position, p_.mass, p_.density},
+    position_divergence(pairs_, {p_.position, p_.mass, p_.density},
                         std::span<double>(div_.data(), p_.n_rows()));
     for (std::size_t a = 0; a < p_.n_rows(); ++a)
       if (p_.active[a] && div_[a] < div_limit) p_.free_surface[a] = 1;
@@ -148,7 +150,7 @@ void Simulation::pressure_source(double dt) {
   StageTimer timer(times_.density);
   // Walls and dummies have zero velocity; u* of fluid particles is in u_star_.
   for (std::size_t a = p_.n_fluid; a < p_.size(); ++a) u_star_[a] = {};
-  velocity_divergence(neighbours_.list(), kernel_, {p_.position, p_.mass, p_.density}, u_star_,
+  velocity_divergence(pairs_, {p_.position, p_.mass, p_.density}, u_star_,
                       std::span<double>(div_.data(), p_.n_rows()));
   const double theta = case_.ppe.density_weight();
   const double rho0 = case_.fluid.rest_density;
@@ -160,16 +162,20 @@ void Simulation::solve_pressure(double dt) {
   const double eta = case_.ppe.eta_over_h * kernel_.smoothing_length();
   {
     StageTimer timer(times_.assembly);
-    assemble_ppe({p_, neighbours_.list(), kernel_, source_, case_.fluid.rest_density, eta * eta,
+    assemble_ppe({p_, pairs_, source_, case_.fluid.rest_density, eta * eta,
                   case_.boundary.dummy_pressure, case_.fluid.gravity},
                  ppe_);
   }
   StageTimer timer(times_.solve);
   const int n = static_cast<int>(ppe_.particle_of.size());
   ppe_x_.resize(n);
-  for (int i = 0; i < n; ++i) ppe_x_[i] = p_.pressure[ppe_.particle_of[i]];  // warm start
+  for (int i = 0; i < n; ++i) {  // warm start
+    const int a = ppe_.particle_of[i];
+    ppe_x_[i] = p_.free_surface[a] ? 0.0 : p_.pressure[a];
+  }
+  if (ppe_.renumbered) solver_->numbering_changed();
   const SolveReport r = solver_->solve(ppe_.matrix, ppe_.rhs, ppe_x_);
-  diag_.ppe_unknowns = n;
+  diag_.ppe_unknowns = n - ppe_.free_surface_rows;
   diag_.ppe_iterations = r.iterations;
   diag_.ppe_residual = r.residual;
   diag_.ppe_anchored = ppe_.anchored;
@@ -184,7 +190,7 @@ void Simulation::solve_pressure(double dt) {
 
   for (std::size_t a = 0; a < p_.n_rows(); ++a) {
     const int i = ppe_.unknown_of[a];
-    double value = i >= 0 ? ppe_x_[i] : 0.0;
+    double value = i >= 0 && !p_.free_surface[a] ? ppe_x_[i] : 0.0;
     if (case_.stabilisation.clamp_negative_pressure) value = std::max(0.0, value);
     p_.pressure[a] = value;
   }
@@ -199,8 +205,9 @@ void Simulation::solve_pressure(double dt) {
 // Eqs. 6-8: u_{t+1} = u* - dt (1/rho* grad p), r_{t+1} = r_t + (u_t + u_{t+1}) dt / 2.
 void Simulation::correct(double dt) {
   StageTimer timer(times_.correction);
-  pressure_gradient(neighbours_.list(), kernel_, {p_.position, p_.mass, p_.density},
-                    p_.pressure, std::span<Vec2>(acc_.data(), p_.n_fluid));
+  pressure_gradient(pairs_, {p_.position, p_.mass, p_.density}, p_.pressure,
+                    std::span<Vec2>(acc_.data(), p_.n_fluid));
+  pairs_current_ = false;  // the positions move to r_{t+1} below
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < p_.n_fluid; ++a) {
     if (!p_.active[a]) continue;
@@ -279,9 +286,10 @@ void Simulation::diagnose(double dt) {
   }
   StageTimer timer(times_.diagnostics);
   const double rho0 = case_.fluid.rest_density;
-  summation_density(neighbours_.list(), kernel_, p_.position, p_.mass,
-                    std::span<double>(p_.density.data(), p_.n_rows()));
-  velocity_divergence(neighbours_.list(), kernel_, {p_.position, p_.mass, p_.density},
+  pairs_.build(neighbours_.list(), kernel_, p_.position, p_.mass,
+               std::span<double>(p_.density.data(), p_.n_rows()));
+  pairs_current_ = true;
+  velocity_divergence(pairs_, {p_.position, p_.mass, p_.density},
                       p_.velocity, std::span<double>(p_.velocity_divergence.data(), p_.n_fluid));
   double sum_den = 0.0, sum_div = 0.0, ke = 0.0, vmax2 = 0.0;
   long inner = 0, surface = 0;
@@ -328,6 +336,7 @@ void Simulation::sort_fluid_by_cell() {
   std::sort(order.begin(), order.end(), [&](int i, int j) { return key[i] < key[j]; });
   p_.permute_fluid(order);
   neighbours_.invalidate();
+  pairs_current_ = false;
 }
 
 void Simulation::step() {
@@ -369,6 +378,7 @@ void Simulation::step() {
     p_.velocity_divergence.swap(backup_.velocity_divergence);
     diag_ = diag_old;
     neighbours_.invalidate();
+    pairs_current_ = false;
     throw;
   }
   diag_.step += 1;

@@ -12,6 +12,7 @@
 #include "isph/diagnostics/wave_gauge.hpp"
 #include "isph/kernel/cubic_spline.hpp"
 #include "isph/neighbours/neighbour_list.hpp"
+#include "isph/sph/kernel_pairs.hpp"
 #include "isph/ppe/assembly.hpp"
 #include "isph/ppe/linear_solver.hpp"
 
@@ -92,6 +93,10 @@ class Simulation {
   std::vector<WallSegment> segments_;
   CubicSpline kernel_;
   NeighbourCache neighbours_;
+  // Kernel pairs at the current positions when pairs_current_ (built at r* and at r_{t+1};
+  // the latter serve the viscous term of the next step).
+  KernelPairs pairs_;
+  bool pairs_current_ = false;
   std::unique_ptr<LinearSolver> solver_;
   std::string solver_name_;
   PpeSystem ppe_;

@@ -1,14 +1,13 @@
 #pragma once
 // SPH operators of Gui, Dong & Shao (2014), as free functions over particle arrays.
-// Each evaluates rows [0, n_rows) of a neighbour list; neighbours beyond the kernel support
-// (the Verlet skin) contribute nothing. `density` holds rho_b for every particle: the
-// summation density for fluid and wall particles, rho0 for dummies.
+// Each evaluates rows [0, n_rows) of a set of kernel pairs (sph/kernel_pairs.hpp; the
+// summation density of Eq. 16 comes from KernelPairs::build). `density` holds rho_b for every
+// particle: the summation density for fluid and wall particles, rho0 for dummies.
 #include <span>
 #include <vector>
 
 #include "isph/core/vec2.hpp"
-#include "isph/kernel/cubic_spline.hpp"
-#include "isph/neighbours/neighbour_list.hpp"
+#include "isph/sph/kernel_pairs.hpp"
 
 namespace isph {
 
@@ -18,40 +17,33 @@ struct SphFields {
   std::span<const double> density;
 };
 
-// rho_a = sum_b m_b W_ab (Eq. 16).
-void summation_density(const NeighbourList& nbr, const CubicSpline& kernel,
-                       std::span<const Vec2> position, std::span<const double> mass,
-                       std::span<double> out);
-
 // (div u)_a = -(1/rho_a) sum_b m_b (u_a - u_b) . grad_a W_ab (Eq. 18).
-void velocity_divergence(const NeighbourList& nbr, const CubicSpline& kernel, SphFields f,
-                         std::span<const Vec2> velocity, std::span<double> out);
+void velocity_divergence(const KernelPairs& pairs, SphFields f, std::span<const Vec2> velocity,
+                         std::span<double> out);
 
 // (nu lap u)_a = sum_b m_b 2(nu_a + nu_b)/(rho_a + rho_b) u_ab r_ab.grad_a W_ab / (r_ab^2 + eta^2)
 // (Eq. 20), with one kinematic viscosity for all particles. Written for rows [0, n_out).
-void viscous_acceleration(const NeighbourList& nbr, const CubicSpline& kernel, SphFields f,
-                          std::span<const Vec2> velocity, double viscosity, double eta2,
-                          std::span<Vec2> out);
+void viscous_acceleration(const KernelPairs& pairs, SphFields f, std::span<const Vec2> velocity,
+                          double viscosity, double eta2, std::span<Vec2> out);
 
 // (1/rho grad p)_a = sum_b m_b (p_a/rho_a^2 + p_b/rho_b^2) grad_a W_ab (Eq. 17). Rows [0, n_out).
-void pressure_gradient(const NeighbourList& nbr, const CubicSpline& kernel, SphFields f,
-                       std::span<const double> pressure, std::span<Vec2> out);
+void pressure_gradient(const KernelPairs& pairs, SphFields f, std::span<const double> pressure,
+                       std::span<Vec2> out);
 
-// Coefficient of (p_a - p_b) in the Laplacian of Eq. 19:
-// m_b 8/(rho_a + rho_b)^2 r_ab.grad_a W_ab / (|r_ab|^2 + eta^2). Negative for r < 2h.
-inline double laplacian_coefficient(const CubicSpline& kernel, Vec2 r_ab, double r, double m_b,
-                                    double rho_a, double rho_b, double eta2) {
+// Coefficient of (p_a - p_b) in the Laplacian of Eq. 19, from the pair's gradient factor F_ab
+// and r2 = |r_ab|^2: m_b 8/(rho_a + rho_b)^2 F_ab r2 / (r2 + eta^2). Negative for r < 2h.
+inline double laplacian_coefficient(double factor, double r2, double m_b, double rho_a,
+                                    double rho_b, double eta2) {
   const double s = rho_a + rho_b;
-  return m_b * 8.0 / (s * s) * dot(r_ab, kernel.gradient(r_ab, r)) / (r * r + eta2);
+  return m_b * 8.0 / (s * s) * factor * r2 / (r2 + eta2);
 }
 
 // Divergence of position, -sum_b (m_b/rho_b) r_ab . grad_a W_ab: 2 inside a 2D fluid, lower
 // where the kernel support is cut by a free surface (Lee et al. 2008).
-void position_divergence(const NeighbourList& nbr, const CubicSpline& kernel, SphFields f,
-                         std::span<double> out);
+void position_divergence(const KernelPairs& pairs, SphFields f, std::span<double> out);
 
 // Laplacian of Eq. 19 applied to a field p (used to verify the operator).
-void pressure_laplacian(const NeighbourList& nbr, const CubicSpline& kernel, SphFields f,
-                        std::span<const double> pressure, double eta2, std::span<double> out);
+void pressure_laplacian(const KernelPairs& pairs, SphFields f, std::span<const double> pressure,
+                        double eta2, std::span<double> out);
 
 }  // namespace isph

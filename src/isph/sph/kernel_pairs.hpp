@@ -1,0 +1,39 @@
+#pragma once
+// The neighbour pairs of one set of positions that lie inside the kernel support, each with
+// its kernel gradient factor F_ab = (dW/dr)/r, so that grad_a W_ab = F_ab r_ab. Every operator
+// at those positions reads the kernel from here instead of evaluating it again.
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "isph/core/vec2.hpp"
+#include "isph/kernel/cubic_spline.hpp"
+#include "isph/neighbours/neighbour_list.hpp"
+
+namespace isph {
+
+class KernelPairs {
+ public:
+  // The pairs of rows [0, nbr.n_rows()) at `position` (the positions nbr may have been built
+  // a skin earlier). With `density` given (one entry per row), also writes the summation
+  // density rho_a = sum_b m_b W_ab (Eq. 16) from the same kernel evaluations.
+  void build(const NeighbourList& nbr, const CubicSpline& kernel, std::span<const Vec2> position,
+             std::span<const double> mass = {}, std::span<double> density = {});
+
+  std::size_t n_rows() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
+  std::size_t n_pairs() const { return neighbour_.size(); }
+  // Pairs of row a are k in [begin(a), end(a)), in the neighbour list's order, a itself
+  // included (with F = 0).
+  int begin(std::size_t a) const { return offsets_[a]; }
+  int end(std::size_t a) const { return offsets_[a + 1]; }
+  int neighbour(int k) const { return neighbour_[static_cast<std::size_t>(k)]; }
+  double factor(int k) const { return factor_[static_cast<std::size_t>(k)]; }
+
+ private:
+  std::vector<int> offsets_;
+  std::vector<int> neighbour_;
+  std::vector<double> factor_;
+  std::vector<int> row_count_;
+};
+
+}  // namespace isph
