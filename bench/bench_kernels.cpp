@@ -297,7 +297,13 @@ void BM_HypreAlone(benchmark::State& bs, long n, Krylov krylov, bool with_ij) {
     HYPRE_BoomerAMGSetPrintLevel(amg, 0);
     HYPRE_BoomerAMGSetMaxIter(amg, 1);
     HYPRE_BoomerAMGSetTol(amg, 0.0);
-    HYPRE_BoomerAMGSetStrongThreshold(amg, 0.25);
+    // The wrapper's settings for a system of this size (HypreOptions' size rule).
+    const HypreOptions defaults;
+    const bool small = A.rows() < defaults.small_rows;
+    HYPRE_BoomerAMGSetStrongThreshold(
+        amg, small ? defaults.small_strong_threshold : defaults.strong_threshold);
+    HYPRE_BoomerAMGSetAggNumLevels(
+        amg, small ? defaults.small_aggressive_levels : defaults.aggressive_levels);
     HYPRE_BoomerAMGSetCoarsenType(amg, 10);
     HYPRE_BoomerAMGSetInterpType(amg, 6);
     HYPRE_BoomerAMGSetPMaxElmts(amg, 4);
@@ -435,6 +441,7 @@ void register_all() {
     std::vector<Variant> variants;
     auto variant = [&](std::string name, auto&& change) {
       HypreOptions o;
+      o.small_rows = 0;  // the variants change the large-system settings at every size
       change(o);
       variants.push_back({std::move(name), o});
     };

@@ -114,7 +114,7 @@ ok = [r for r in runs if "stages" in r]
 for r in runs:
     if "stages" not in r or r["status"] != "completed":
         print(f"# N={r['size']} threads={r['threads']}: run failed (rc {r['rc']}): {r.get('error', r.get('status'))}")
-stage_names = ["neighbours", "density_and_free_surface", "assembly", "solve", "correction", "diagnostics"]
+stage_names = ["neighbours", "density_and_free_surface", "assembly", "solve", "predict_and_correct", "diagnostics"]
 def step_seconds(r):
     return sum(r["stages"][s] for s in stage_names)
 # The best of the repeats (least disturbed by other jobs on the machine).

@@ -49,3 +49,15 @@ TEST(CubicSpline, CompactSupportOfTwoH) {
   // Continuous at q = 1.
   EXPECT_NEAR(k.value(0.02 - 1e-12), k.value(0.02 + 1e-12), 1e-6);
 }
+
+// The fused evaluation used by the kernel pairs agrees with W and (dW/dr)/r on both branches.
+TEST(CubicSpline, ValueAndFactorMatchValueAndDerivative) {
+  const isph::CubicSpline k(0.013);
+  for (double q : {0.01, 0.3, 0.999, 1.0, 1.2, 1.75, 1.999}) {
+    const double r = q * k.smoothing_length();
+    double w = 0.0, f = 0.0;
+    k.value_and_factor(r, w, f);
+    EXPECT_NEAR(w, k.value(r), 1e-12 * k.value(0.0)) << "q = " << q;
+    EXPECT_NEAR(f, k.derivative(r) / r, 1e-10 * std::abs(k.derivative(r) / r) + 1e-12) << "q = " << q;
+  }
+}

@@ -10,7 +10,9 @@ namespace isph {
 class CubicSpline {
  public:
   explicit CubicSpline(double smoothing_length)
-      : h_(smoothing_length), sigma_(10.0 / (7.0 * std::numbers::pi * h_ * h_)) {}
+      : h_(smoothing_length),
+        inv_h_(1.0 / smoothing_length),
+        sigma_(10.0 / (7.0 * std::numbers::pi * h_ * h_)) {}
 
   double smoothing_length() const { return h_; }
   double support() const { return 2.0 * h_; }
@@ -36,6 +38,19 @@ class CubicSpline {
     return 0.0;
   }
 
+  // W(r) and F(r) = (dW/dr)/r together, for 0 < r < 2h (one division for both).
+  void value_and_factor(double r, double& w, double& f) const {
+    const double q = r * inv_h_;
+    if (q < 1.0) {
+      w = sigma_ * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
+      f = sigma_ * inv_h_ * inv_h_ * (-3.0 + 2.25 * q);
+    } else {
+      const double t = 2.0 - q;
+      w = sigma_ * 0.25 * t * t * t;
+      f = -sigma_ * inv_h_ * 0.75 * t * t / r;
+    }
+  }
+
   // grad_a W(r_a - r_b) given r_ab = r_a - r_b and r = |r_ab| (zero at r = 0).
   Vec2 gradient(Vec2 r_ab, double r) const {
     if (r <= 0.0) return {};
@@ -44,6 +59,7 @@ class CubicSpline {
 
  private:
   double h_;
+  double inv_h_;
   double sigma_;
 };
 

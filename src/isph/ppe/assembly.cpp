@@ -116,8 +116,14 @@ void assemble_ppe(const PpeAssemblyInput& in, PpeSystem& sys) {
   for (int i = 0; i < n; ++i)
     sys.row_start[i + 1] = sys.row_start[i] + pairs.end(static_cast<std::size_t>(sys.particle_of[i])) -
                              pairs.begin(static_cast<std::size_t>(sys.particle_of[i])) + 1;
-  sys.row_cols.resize(static_cast<std::size_t>(sys.row_start[n]));
-  sys.row_vals.resize(static_cast<std::size_t>(sys.row_start[n]));
+  // The rows are written straight into the matrix's storage at these upper-bound offsets and
+  // packed afterwards (no second copy of the matrix at 1e6 particles). Headroom, so a few
+  // more entries than last step do not reallocate (and fault in) the whole matrix again.
+  SparseMatrix& A = sys.matrix;
+  A.resize(n, n);  // keeps the storage of the entries
+  const int upper = sys.row_start[n];
+  if (A.data().allocatedSize() < upper) A.data().reserve(upper + upper / 8);
+  A.resizeNonZeros(upper);
   std::vector<int>& row_nnz = sys.row_nnz;
   row_nnz.resize(static_cast<std::size_t>(n));
   std::vector<std::uint8_t>& chained = sys.chained;
@@ -126,8 +132,8 @@ void assemble_ppe(const PpeAssemblyInput& in, PpeSystem& sys) {
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < n; ++i) {
     const int a = sys.particle_of[i];
-    int* cols = sys.row_cols.data() + sys.row_start[i];
-    double* vals = sys.row_vals.data() + sys.row_start[i];
+    int* cols = A.innerIndexPtr() + sys.row_start[i];
+    double* vals = A.valuePtr() + sys.row_start[i];
     if (p.free_surface[a]) {  // p_a = 0
       cols[0] = i;
       vals[0] = 1.0;
@@ -199,24 +205,23 @@ void assemble_ppe(const PpeAssemblyInput& in, PpeSystem& sys) {
     chained[static_cast<std::size_t>(i)] = diag > 0.0 ? (diag - offsum > 1e-12 * diag) : 1;
   }
 
-  SparseMatrix& A = sys.matrix;
-  A.resize(n, n);  // keeps the storage of the entries
-  int nnz = 0;
-  for (int i = 0; i < n; ++i) nnz += row_nnz[static_cast<std::size_t>(i)];
-  // Headroom, so a few more entries than last step do not reallocate (and fault in) the
-  // whole matrix again.
-  if (A.data().allocatedSize() < nnz) A.data().reserve(nnz + nnz / 8);
-  A.resizeNonZeros(nnz);
+  // Pack the rows (each moves left or stays: in place, in row order).
   int* outer = A.outerIndexPtr();
-  outer[0] = 0;
-  for (int i = 0; i < n; ++i) outer[i + 1] = outer[i] + row_nnz[static_cast<std::size_t>(i)];
-#pragma omp parallel for schedule(static)
+  int* inner = A.innerIndexPtr();
+  double* value = A.valuePtr();
+  int w = 0;
   for (int i = 0; i < n; ++i) {
-    std::copy_n(sys.row_cols.data() + sys.row_start[i], row_nnz[static_cast<std::size_t>(i)],
-                A.innerIndexPtr() + outer[i]);
-    std::copy_n(sys.row_vals.data() + sys.row_start[i], row_nnz[static_cast<std::size_t>(i)],
-                A.valuePtr() + outer[i]);
+    const int from = sys.row_start[i];
+    const int m = row_nnz[static_cast<std::size_t>(i)];
+    outer[i] = w;
+    if (from != w) {
+      std::copy(inner + from, inner + from + m, inner + w);
+      std::copy(value + from, value + from + m, value + w);
+    }
+    w += m;
   }
+  outer[n] = w;
+  A.resizeNonZeros(w);
   sys.anchored = anchor_detached_groups(sys, chained);
 }
 

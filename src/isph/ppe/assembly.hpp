@@ -36,8 +36,6 @@ struct PpeSystem {
   // Row scratch kept between steps (no per-step allocation once sized).
   std::vector<int> previous_particle_of;
   std::vector<int> row_start;
-  std::vector<int> row_cols;
-  std::vector<double> row_vals;
   std::vector<int> row_nnz;
   std::vector<std::uint8_t> chained;  // singularity check: row reaches a p = 0 condition
 };

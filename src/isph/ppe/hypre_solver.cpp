@@ -187,11 +187,7 @@ class HypreSolver final : public LinearSolver {
     return r;
   }
 
-  std::string name() const override {
-    return fmt::format("hypre-{}-{}",
-                       o_.preconditioner == HyprePreconditioner::ilu ? "ilu" : "boomeramg",
-                       to_string(o_.krylov));
-  }
+  std::string name() const override { return "hypre-boomeramg-" + to_string(o_.krylov); }
   void numbering_changed() override { rebuild_next_ = true; }
 
  private:
@@ -219,25 +215,16 @@ class HypreSolver final : public LinearSolver {
   void build_amg(int n) {
     destroy_amg();
     amg_rows_ = n;
-    amg_is_ilu_ = o_.preconditioner == HyprePreconditioner::ilu;
-    if (amg_is_ilu_) {
-      HYPRE_ILUCreate(&amg_);
-      HYPRE_ILUSetType(amg_, 0);  // ILU(k) (block Jacobi across ranks; one rank here)
-      HYPRE_ILUSetLevelOfFill(amg_, o_.ilu_fill);
-      HYPRE_ILUSetMaxIter(amg_, 1);
-      HYPRE_ILUSetTol(amg_, 0.0);
-      HYPRE_ILUSetPrintLevel(amg_, 0);
-      return;
-    }
     HYPRE_BoomerAMGCreate(&amg_);
     HYPRE_BoomerAMGSetPrintLevel(amg_, 0);
     HYPRE_BoomerAMGSetMaxIter(amg_, 1);  // one V-cycle per preconditioner application
     HYPRE_BoomerAMGSetTol(amg_, 0.0);
-    HYPRE_BoomerAMGSetStrongThreshold(amg_, o_.strong_threshold);
+    const bool small = n < o_.small_rows;
+    HYPRE_BoomerAMGSetStrongThreshold(amg_, small ? o_.small_strong_threshold : o_.strong_threshold);
     HYPRE_BoomerAMGSetCoarsenType(amg_, o_.coarsen_type);
     HYPRE_BoomerAMGSetInterpType(amg_, o_.interp_type);
     HYPRE_BoomerAMGSetPMaxElmts(amg_, o_.p_max_elements);
-    HYPRE_BoomerAMGSetAggNumLevels(amg_, o_.aggressive_levels);
+    HYPRE_BoomerAMGSetAggNumLevels(amg_, small ? o_.small_aggressive_levels : o_.aggressive_levels);
     // Hybrid Gauss-Seidel (plain Gauss-Seidel on one rank), forward down, backward up: it
     // reads the diagonal of the matrix it is given, so a reused hierarchy smooths with the
     // current matrix on the finest level.
@@ -252,12 +239,9 @@ class HypreSolver final : public LinearSolver {
   Pass run_krylov(bool amg_set_up, int max_iterations, double* setup_seconds) {
     Pass p;
     HYPRE_Solver k = nullptr;
-    const bool ilu = o_.preconditioner == HyprePreconditioner::ilu;
     auto setup_fn = amg_set_up ? reinterpret_cast<HYPRE_PtrToParSolverFcn>(keep_setup)
-                    : ilu      ? reinterpret_cast<HYPRE_PtrToParSolverFcn>(HYPRE_ILUSetup)
                                : reinterpret_cast<HYPRE_PtrToParSolverFcn>(HYPRE_BoomerAMGSetup);
-    auto solve_fn = ilu ? reinterpret_cast<HYPRE_PtrToParSolverFcn>(HYPRE_ILUSolve)
-                        : reinterpret_cast<HYPRE_PtrToParSolverFcn>(HYPRE_BoomerAMGSolve);
+    auto solve_fn = reinterpret_cast<HYPRE_PtrToParSolverFcn>(HYPRE_BoomerAMGSolve);
     auto A = reinterpret_cast<HYPRE_ParCSRMatrix>(A_);
     auto b = reinterpret_cast<HYPRE_ParVector>(b_);
     auto x = reinterpret_cast<HYPRE_ParVector>(x_);
@@ -294,8 +278,7 @@ class HypreSolver final : public LinearSolver {
   }
 
   void destroy_amg() {
-    if (amg_ && amg_is_ilu_) HYPRE_ILUDestroy(amg_);
-    else if (amg_) HYPRE_BoomerAMGDestroy(amg_);
+    if (amg_) HYPRE_BoomerAMGDestroy(amg_);
     amg_ = nullptr;
     amg_rows_ = -1;
   }
@@ -315,7 +298,6 @@ class HypreSolver final : public LinearSolver {
   int rows_ = -1;
   HYPRE_Solver amg_ = nullptr;
   int amg_rows_ = -1;
-  bool amg_is_ilu_ = false;
   int reference_iterations_ = 1;
   bool rebuild_next_ = false;
 };

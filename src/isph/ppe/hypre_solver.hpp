@@ -12,18 +12,14 @@ namespace isph {
 // MPI_Finalize with atexit when it was this call that initialised MPI. Safe to call often.
 void ensure_hypre_initialised();
 
-enum class HyprePreconditioner { amg, ilu };
-
 struct HypreOptions {
   Krylov krylov = Krylov::bicgstab;
-  HyprePreconditioner preconditioner = HyprePreconditioner::amg;
-  int ilu_fill = 0;  // level of fill k of ILU(k)
   double tolerance = 1e-8;  // ||b - Ax|| / ||b||
   int max_iterations = 2000;
   // Keep the AMG hierarchy of an earlier matrix of the same size as the preconditioner while
   // the iterations stay below reuse_factor x those of the solve right after the last setup.
   bool reuse_setup = true;
-  double reuse_factor = 1.5;
+  double reuse_factor = 3.0;
   int gmres_restart = 20;
   // BoomerAMG (see docs/performance.md for the measurements behind these defaults).
   double strong_threshold = 0.25;
@@ -31,6 +27,13 @@ struct HypreOptions {
   int interp_type = 6;     // extended+i
   int p_max_elements = 4;  // interpolation truncation
   int aggressive_levels = 0;  // levels of aggressive coarsening (cheaper setup, more iterations)
+  // Systems below small_rows rows use small_strong_threshold and small_aggressive_levels
+  // instead: there the setup, not the iterations, dominates. On the Lee dam break (3,900 rows)
+  // 0.5 and one aggressive level cut the setup ~10x and the solve ~2x against 0.25 and none;
+  // at 1e6 rows they take 20 iterations instead of 4-5 (docs/performance.md).
+  int small_rows = 200000;
+  double small_strong_threshold = 0.5;
+  int small_aggressive_levels = 1;
 };
 
 // Throws std::runtime_error when hypre cannot be initialised.

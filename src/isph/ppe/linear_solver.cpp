@@ -2,7 +2,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <fmt/format.h>
 
 #include "isph/ppe/hypre_solver.hpp"
@@ -71,14 +70,6 @@ HypreOptions hypre_options(const PpeParams& params) {
   o.tolerance = params.tolerance;
   o.max_iterations = params.max_iterations;
   o.reuse_setup = params.amg_reuse;
-  if (const char* e = std::getenv("ISPH_HYPRE_ILU")) {
-    o.preconditioner = HyprePreconditioner::ilu;
-    o.ilu_fill = std::atoi(e);
-  }
-  if (const char* e = std::getenv("ISPH_REUSE_FACTOR")) o.reuse_factor = std::atof(e);
-  if (const char* e = std::getenv("ISPH_AMG_THETA")) o.strong_threshold = std::atof(e);
-  if (const char* e = std::getenv("ISPH_AMG_AGG")) o.aggressive_levels = std::atoi(e);
-  if (const char* e = std::getenv("ISPH_AMG_PMAX")) o.p_max_elements = std::atoi(e);
   return o;
 }
 

@@ -1,5 +1,7 @@
 #include "isph/sph/kernel_pairs.hpp"
 
+#include <cmath>
+
 namespace isph {
 
 void KernelPairs::build(const NeighbourList& nbr, const CubicSpline& kernel,
@@ -28,10 +30,16 @@ void KernelPairs::build(const NeighbourList& nbr, const CubicSpline& kernel,
     for (int b : nbr.of(a)) {
       const double r2 = norm2(position[a] - position[b]);
       if (!(r2 < support2)) continue;
-      const double r = std::sqrt(r2);
       neighbour_[k] = b;
-      factor_[k] = r > 0.0 ? kernel.derivative(r) / r : 0.0;
-      if (with_density) rho += mass[b] * kernel.value(r);
+      if (r2 > 0.0) {
+        double w, f;
+        kernel.value_and_factor(std::sqrt(r2), w, f);
+        factor_[k] = f;
+        if (with_density) rho += mass[b] * w;
+      } else {
+        factor_[k] = 0.0;
+        if (with_density) rho += mass[b] * kernel.value(0.0);
+      }
       ++k;
     }
     if (with_density) density[a] = rho;
