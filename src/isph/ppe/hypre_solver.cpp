@@ -129,7 +129,8 @@ class HypreSolver final : public LinearSolver {
 
     auto t0 = Clock::now();
     load(A, b, x);
-    const bool reuse = o_.reuse_setup && amg_ && amg_rows_ == n && !rebuild_next_;
+    const bool reuse =
+        o_.reuse_setup && n < o_.small_rows && amg_ && amg_rows_ == n && !rebuild_next_;
     if (!reuse) build_amg(n);
     r.setup_reused = reuse;
     r.setup_seconds = seconds_since(t0);
@@ -178,11 +179,18 @@ class HypreSolver final : public LinearSolver {
         break;
     }
 
+    // Rebuild once the iterations a kept hierarchy has cost beyond those of a fresh one add
+    // up to the price of a setup (amortisation), or once one solve needs reuse_factor x more.
+    const double per_iteration = r.iterations > 0 ? r.solve_seconds / r.iterations : 0.0;
     if (fresh) {
       reference_iterations_ = std::max(1, since_setup);
+      setup_price_ = r.setup_seconds;
+      excess_seconds_ = 0.0;
       rebuild_next_ = false;
     } else {
-      rebuild_next_ = r.iterations > o_.reuse_factor * reference_iterations_;
+      excess_seconds_ += std::max(0, r.iterations - reference_iterations_) * per_iteration;
+      rebuild_next_ = excess_seconds_ >= setup_price_ ||
+                      r.iterations > o_.reuse_factor * reference_iterations_;
     }
     return r;
   }
@@ -299,6 +307,8 @@ class HypreSolver final : public LinearSolver {
   HYPRE_Solver amg_ = nullptr;
   int amg_rows_ = -1;
   int reference_iterations_ = 1;
+  double setup_price_ = 0.0;     // seconds of the last setup (incl. its hand-over)
+  double excess_seconds_ = 0.0;  // iterations beyond the fresh count since, in seconds
   bool rebuild_next_ = false;
 };
 

@@ -16,8 +16,9 @@ struct HypreOptions {
   Krylov krylov = Krylov::bicgstab;
   double tolerance = 1e-8;  // ||b - Ax|| / ||b||
   int max_iterations = 2000;
-  // Keep the AMG hierarchy of an earlier matrix of the same size as the preconditioner while
-  // the iterations stay below reuse_factor x those of the solve right after the last setup.
+  // Keep the AMG hierarchy of an earlier matrix of the same size and numbering as the
+  // preconditioner until the iterations it costs beyond a fresh hierarchy's add up to one
+  // setup's time, or one solve needs more than reuse_factor x the fresh iterations.
   bool reuse_setup = true;
   double reuse_factor = 3.0;
   int gmres_restart = 20;
@@ -27,6 +28,8 @@ struct HypreOptions {
   int interp_type = 6;     // extended+i
   int p_max_elements = 4;  // interpolation truncation
   int aggressive_levels = 0;  // levels of aggressive coarsening (cheaper setup, more iterations)
+  // Setup reuse applies below small_rows rows only: at 1e6 the free-surface rows that change
+  // each step make a kept hierarchy take 11-22 iterations instead of 4-6 (docs/performance.md).
   // Systems below small_rows rows use small_strong_threshold and small_aggressive_levels
   // instead: there the setup, not the iterations, dominates. On the Lee dam break (3,900 rows)
   // 0.5 and one aggressive level cut the setup ~10x and the solve ~2x against 0.25 and none;
