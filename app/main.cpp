@@ -89,7 +89,7 @@ int check(const std::string& file, const std::vector<std::string>& sets) {
   const auto& p = sim.particles();
   std::cout << fmt::format("{}: {} fluid, {} wall, {} dummy particles; h = {:.4g} m\n", c.name,
                            p.n_fluid, p.n_wall, p.n_dummy, c.smoothing_length());
-  std::cout << isph::case_to_table(c) << "\n";
+  std::cout << isph::case_to_table(c, false) << "\n";
   return 0;
 }
 

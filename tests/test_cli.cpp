@@ -318,3 +318,28 @@ TEST(SetOverrides, IndexIntoArrayOfTables) {
 }
 
 }  // namespace
+
+namespace {
+
+// What `isph check` prints after its first line is a case file: it reads back (references
+// need not resolve) to the same table.
+TEST(CheckOutput, ReadsBackAsTheSameCase) {
+  TempDir tmp;
+  const fs::path cases = fs::path(ISPH_SOURCE_DIR) / "cases";
+  const CommandResult first = run_isph({"check", (cases / "dambreak_colagrossi2003.toml").string()}, tmp.path());
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  EXPECT_EQ(first.out.find("resolved_file"), std::string::npos);
+  const fs::path copy = tmp.path() / "checked.toml";
+  {
+    std::ofstream out(copy);
+    out << checked_case(first);
+  }
+  const CommandResult again = run_isph({"check", copy.string()}, tmp.path());
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  std::ostringstream a, b;
+  a << checked_case(first);
+  b << checked_case(again);
+  EXPECT_EQ(a.str(), b.str());
+}
+
+}  // namespace

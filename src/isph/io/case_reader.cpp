@@ -488,7 +488,7 @@ Case read_case(const std::string& path, const std::vector<std::string>& override
   return c;
 }
 
-toml::table case_to_table(const Case& c) {
+toml::table case_to_table(const Case& c, bool resolved_paths) {
   auto pair = [](Vec2 v) { return toml::array{v.x, v.y}; };
   auto pts = [&](const std::vector<Vec2>& v) {
     toml::array a;
@@ -591,15 +591,17 @@ toml::table case_to_table(const Case& c) {
   }
   if (!c.references.empty()) {
     toml::array refs;
-    for (const auto& r : c.references)
-      refs.push_back(toml::table{{"name", r.name},
-                                 {"file", r.file},
-                                 {"resolved_file", r.resolved_file},
-                                 {"probe", r.probe},
-                                 {"time_column", r.time_column},
-                                 {"value_column", r.value_column},
-                                 {"time_scale", r.time_scale},
-                                 {"value_scale", r.value_scale}});
+    for (const auto& r : c.references) {
+      toml::table ref{{"name", r.name},
+                      {"file", r.file},
+                      {"probe", r.probe},
+                      {"time_column", r.time_column},
+                      {"value_column", r.value_column},
+                      {"time_scale", r.time_scale},
+                      {"value_scale", r.value_scale}};
+      if (resolved_paths) ref.insert("resolved_file", r.resolved_file);
+      refs.push_back(std::move(ref));
+    }
     t.insert("reference", refs);
   }
   return t;

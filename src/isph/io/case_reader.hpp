@@ -21,6 +21,8 @@ struct InputError : std::runtime_error {
 Case read_case(const std::string& path, const std::vector<std::string>& overrides = {});
 
 // The case with every default filled in, as a TOML table (for run.json and `isph check`).
-toml::table case_to_table(const Case& c);
+// With resolved_paths, each [[reference]] also carries the absolute path found at read time
+// (run.json, for the plots); without, the table reads back as a case file (`isph check`).
+toml::table case_to_table(const Case& c, bool resolved_paths = true);
 
 }  // namespace isph
