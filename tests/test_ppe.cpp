@@ -287,3 +287,32 @@ TEST(Ppe, HydrostaticDummyPressureIncreasesWithDepth) {
 }
 
 }  // namespace
+
+// The row numbering is stable: the same particles give renumbered = false, a re-sort of the
+// fluid (other particles on the same indices) gives true, so a kept AMG hierarchy is dropped.
+TEST(Ppe, RenumberedOnlyWhenRowsChangeParticles) {
+  Groups g;
+  g.add_block({0.0, 0.0}, 5, 6, true);
+  g.finish();
+  isph::PpeSystem sys;
+  const double eta = 0.1 * g.kernel.smoothing_length();
+  auto assemble = [&] {
+    isph::assemble_ppe({g.p, g.pairs, g.source, 1000.0, eta * eta, isph::DummyPressure::wall,
+                        {0.0, -9.81}},
+                       sys);
+  };
+  assemble();
+  EXPECT_TRUE(sys.renumbered);  // the first assembly
+  assemble();
+  EXPECT_FALSE(sys.renumbered);
+  std::vector<int> reversed(g.p.n_fluid);
+  for (std::size_t i = 0; i < reversed.size(); ++i)
+    reversed[i] = static_cast<int>(reversed.size() - 1 - i);
+  g.p.permute_fluid(reversed);
+  g.nbr.build(g.p.position, g.p.active, g.p.n_rows(), g.kernel.support());
+  g.pairs.build(g.nbr, g.kernel, g.p.position);
+  assemble();
+  EXPECT_TRUE(sys.renumbered);
+  assemble();
+  EXPECT_FALSE(sys.renumbered);
+}

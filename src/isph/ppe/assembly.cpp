@@ -96,16 +96,19 @@ void assemble_ppe(const PpeAssemblyInput& in, PpeSystem& sys) {
   const std::size_t n_rows = p.n_rows();
 
   sys.unknown_of.assign(n_rows, -1);
-  sys.previous_particle_of.swap(sys.particle_of);
   sys.particle_of.clear();
+  sys.previous_row_id.swap(sys.row_id);
+  sys.row_id.clear();
   int free_surface_rows = 0;
   for (std::size_t a = 0; a < n_rows; ++a)
     if (p.active[a]) {
       sys.unknown_of[a] = static_cast<int>(sys.particle_of.size());
       sys.particle_of.push_back(static_cast<int>(a));
+      sys.row_id.push_back(p.id[a]);
       free_surface_rows += p.free_surface[a] ? 1 : 0;
     }
-  sys.renumbered = sys.particle_of != sys.previous_particle_of;
+  // By identity, not index: a re-sort moves other particles onto the same indices.
+  sys.renumbered = sys.row_id != sys.previous_row_id;
   sys.free_surface_rows = free_surface_rows;
   const int n = static_cast<int>(sys.particle_of.size());
   sys.rhs.resize(n);

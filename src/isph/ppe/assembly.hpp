@@ -30,11 +30,12 @@ struct PpeSystem {
   // earlier step stays usable). Free-surface rows are identity rows, p = 0.
   std::vector<int> unknown_of;      // particle (fluid or wall) -> row, -1 for inactive
   std::vector<int> particle_of;     // row -> particle
-  bool renumbered = true;           // particle_of differs from the previous assembly's
+  std::vector<int> row_id;          // row -> particle id (Particles::id)
+  bool renumbered = true;           // row_id differs from the previous assembly's
   int free_surface_rows = 0;        // identity rows (p = 0)
   int anchored = 0;                 // unknowns pinned to p = 0 to make detached groups solvable
   // Row scratch kept between steps (no per-step allocation once sized).
-  std::vector<int> previous_particle_of;
+  std::vector<int> previous_row_id;
   std::vector<int> row_start;
   std::vector<int> row_nnz;
   std::vector<std::uint8_t> chained;  // singularity check: row reaches a p = 0 condition
