@@ -129,6 +129,14 @@ TEST_F(BadInput, FluidBlockOutsideEveryWall) {
   expect_bad_input(run(file), {file.string() + ":12:", "fluid_block[0]"});
 }
 
+TEST_F(BadInput, DuplicateMeasurementName) {
+  // A wave gauge named like the probe: both would head a column "bed".
+  const fs::path file = write_case(
+      "names.toml",
+      case_text({{22, "position = [0.2, 0.0]\n\n[[wave_gauge]]\nname = \"bed\"\nx = 0.1"}}));
+  expect_bad_input(run(file), {file.string() + ":25:", "wave_gauge[0].name", "duplicate name 'bed'"});
+}
+
 TEST_F(BadInput, UnknownKey) {
   const fs::path file = write_case("typo.toml", case_text({{5, "spasing = 0.01"}}));
   expect_bad_input(run(file), {file.string() + ":5:", "particles.spasing", "unknown key"});

@@ -403,8 +403,21 @@ Case read_case(const std::string& path, const std::vector<std::string>& override
     c.walls.push_back(w);
     t.finish();
   }
+  // Probes, force gauges and wave gauges name CSV columns and are what [[reference]] points
+  // at, so their names must be distinct across all three.
+  std::vector<std::string> measurement_names;
+  auto distinct = [&](TableReader& t, const std::string& name) {
+    for (const auto& other : measurement_names)
+      if (other == name)
+        fail(ctx, t.path("name"), t.node("name"),
+             fmt::format("duplicate name '{}': probes, force gauges and wave gauges need distinct "
+                         "names (they head the CSV columns and [[reference]] refers to them)",
+                         name));
+    measurement_names.push_back(name);
+  };
   for (auto& t : top.tables("probe")) {
     c.probes.push_back({t.string("name"), t.vec2("position")});
+    distinct(t, c.probes.back().name);
     t.finish();
   }
   for (auto& t : top.tables("force_gauge")) {
@@ -414,11 +427,13 @@ Case read_case(const std::string& path, const std::vector<std::string>& override
     g.from = t.vec2("from");
     g.to = t.vec2("to");
     g.width = t.positive("width", 1.0);
+    distinct(t, g.name);
     c.force_gauges.push_back(g);
     t.finish();
   }
   for (auto& t : top.tables("wave_gauge")) {
     WaveGaugeSpec g{t.string("name"), t.number("x")};
+    distinct(t, g.name);
     c.wave_gauges.push_back(g);
     t.finish();
   }
