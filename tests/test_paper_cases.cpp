@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fmt/format.h>
 #include <limits>
 #include <map>
 
@@ -298,37 +299,71 @@ TEST(PaperCases, ReaderRejectsBadReportKeys) {
 }
 
 // A solitary wave over a flat bed keeps its speed sqrt(g (d + H)) within 3 % and its height
-// within 15 % over ten depths of travel (d = 0.1 m, H/d = 0.2, dx = d/15). It needs the
-// finished solver (robust long runs, little numerical damping); see the report of the paper
-// branch for the numbers it gives today. Run it with --gtest_also_run_disabled_tests.
-TEST(PaperSolitaryWave, DISABLED_KeepsSpeedAndHeightOverTenDepths) {
+// within 15 % over ten depths of travel (d = 0.1 m, H/d = 0.2, dx = d/15). The crest is
+// tracked on the surface profile, not at single gauges: wave gauges every 0.025 m give eta(x)
+// every 10 steps, and the crest position is the eta-weighted centroid of the main hump (where
+// eta > eta_max/2). One gauge's crest time jitters by +-0.05 s (its reading carries about
+// dx/7 of noise on a crest that is 1.6 m long), the centroid of the hump does not. Speed:
+// least-squares slope of the crest position over the travel; height: hump maximum, averaged
+// over the last 10 % of the travel (measured: speed ratio 0.987, height ratio 0.953).
+TEST(PaperSolitaryWave, KeepsSpeedAndHeightOverTenDepths) {
   const double d = 0.1, ratio = 0.2, dx = d / 15.0, x0 = 0.8, travel = 10.0 * d;
   Case c = flat_solitary(d, ratio, dx, x0 + travel + 1.2, x0);
   c.time.end = 10.0;
   std::vector<double> xs;
-  for (double x = x0; x <= x0 + travel + 1e-9; x += 0.1) {
+  for (double x = 0.2; x <= x0 + travel + 0.9 + 1e-9; x += 0.025) {
     xs.push_back(x);
-    c.wave_gauges.push_back({"g", x});
+    c.wave_gauges.push_back({fmt::format("g{}", xs.size()), x});
   }
   Simulation sim(c);
   const double H = ratio * d, speed = std::sqrt(9.81 * (d + H));
-  const double t_end = 1.3 * travel / speed;
-  std::vector<double> peak(xs.size(), -1.0), t_peak(xs.size(), 0.0);
+  const double t_end = travel / speed;
+  std::vector<double> ts, crest, top;
+  long step = 0;
   while (sim.time() < t_end) {
     sim.step();
+    if (++step % 10 != 0) continue;
     const auto e = sim.wave_elevations();
+    std::size_t k = 0;
     for (std::size_t i = 0; i < e.size(); ++i)
-      if (e[i] > peak[i]) { peak[i] = e[i]; t_peak[i] = sim.time(); }
+      if (e[i] > e[k]) k = i;
+    const double peak = e[k] - d;
+    double sw = 0.0, sx = 0.0;
+    for (std::size_t i = k; i < e.size() && e[i] - d > 0.5 * peak; ++i) {
+      sw += e[i] - d;
+      sx += (e[i] - d) * xs[i];
+    }
+    for (std::size_t i = k; i-- > 0 && e[i] - d > 0.5 * peak;) {
+      sw += e[i] - d;
+      sx += (e[i] - d) * xs[i];
+    }
+    ts.push_back(sim.time());
+    crest.push_back(sx / sw);
+    top.push_back(peak);
   }
-  // Speed from the crest arrival times between the second and the last gauge (the first sits
-  // on the initial crest).
-  const double measured = (xs.back() - xs[1]) / (t_peak.back() - t_peak[1]);
-  const double height = peak.back() - d;
+  ASSERT_GE(ts.size(), 20u);
+  double mt = 0.0, mx = 0.0;
+  for (std::size_t i = 0; i < ts.size(); ++i) {
+    mt += ts[i];
+    mx += crest[i];
+  }
+  mt /= static_cast<double>(ts.size());
+  mx /= static_cast<double>(ts.size());
+  double sxy = 0.0, sxx = 0.0;
+  for (std::size_t i = 0; i < ts.size(); ++i) {
+    sxy += (ts[i] - mt) * (crest[i] - mx);
+    sxx += (ts[i] - mt) * (ts[i] - mt);
+  }
+  const double measured = sxy / sxx;
+  double height = 0.0;
+  std::size_t last = 0;
+  for (std::size_t i = ts.size() - ts.size() / 10; i < ts.size(); ++i, ++last) height += top[i];
+  height /= static_cast<double>(last);
   RecordProperty("speed_ratio", std::to_string(measured / speed));
   RecordProperty("height_ratio", std::to_string(height / H));
-  std::printf("solitary wave: speed %.4f m/s (theory %.4f, ratio %.4f), height %.5f m after %.2f m "
-              "(H %.4f, ratio %.3f)\n",
-              measured, speed, measured / speed, height, travel, H, height / H);
+  std::printf("solitary wave: crest from %.3f to %.3f m, speed %.4f m/s (theory %.4f, ratio %.4f), "
+              "height %.5f m at the end (H %.4f, ratio %.3f)\n",
+              crest.front(), crest.back(), measured, speed, measured / speed, height, H, height / H);
   EXPECT_NEAR(measured / speed, 1.0, 0.03);
   EXPECT_NEAR(height / H, 1.0, 0.15);
 }
