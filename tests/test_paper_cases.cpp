@@ -328,12 +328,12 @@ TEST(PaperSolitaryWave, KeepsSpeedAndHeightOverTenDepths) {
     for (std::size_t i = 0; i < e.size(); ++i)
       if (e[i] > e[k]) k = i;
     const double peak = e[k] - d;
+    // The main hump: the gauges around the maximum that read more than half of it.
+    std::size_t lo = k, hi = k;
+    while (lo > 0 && e[lo - 1] - d > 0.5 * peak) --lo;
+    while (hi + 1 < e.size() && e[hi + 1] - d > 0.5 * peak) ++hi;
     double sw = 0.0, sx = 0.0;
-    for (std::size_t i = k; i < e.size() && e[i] - d > 0.5 * peak; ++i) {
-      sw += e[i] - d;
-      sx += (e[i] - d) * xs[i];
-    }
-    for (std::size_t i = k; i-- > 0 && e[i] - d > 0.5 * peak;) {
+    for (std::size_t i = lo; i <= hi; ++i) {
       sw += e[i] - d;
       sx += (e[i] - d) * xs[i];
     }

@@ -197,17 +197,25 @@ struct Groups {
       p.mass[a] = 1000.0 / lattice_sum;
       p.density[a] = 1000.0;
     }
-    nbr.build(p.position, p.active, p.n_rows(), kernel.support());
-    pairs.build(nbr, kernel, p.position);
+    build_pairs();
     source.assign(p.size(), 0.0);
     for (std::size_t a = 0; a < p.size(); ++a) source[a] = 1.0 + 0.1 * static_cast<double>(a % 7);
   }
-  isph::PpeSystem assemble() const {
-    isph::PpeSystem sys;
+  // Neighbours and kernel pairs at the current positions.
+  void build_pairs() {
+    nbr.build(p.position, p.active, p.n_rows(), kernel.support());
+    pairs.build(nbr, kernel, p.position);
+  }
+  // Assembles into `sys`, which keeps what the assembly carries from one call to the next.
+  void assemble_into(isph::PpeSystem& sys) const {
     const double eta = 0.1 * kernel.smoothing_length();
     isph::assemble_ppe({p, pairs, source, 1000.0, eta * eta, isph::DummyPressure::wall,
                         {0.0, -9.81}},
                        sys);
+  }
+  isph::PpeSystem assemble() const {
+    isph::PpeSystem sys;
+    assemble_into(sys);
     return sys;
   }
 };
@@ -295,12 +303,7 @@ TEST(Ppe, RenumberedOnlyWhenRowsChangeParticles) {
   g.add_block({0.0, 0.0}, 5, 6, true);
   g.finish();
   isph::PpeSystem sys;
-  const double eta = 0.1 * g.kernel.smoothing_length();
-  auto assemble = [&] {
-    isph::assemble_ppe({g.p, g.pairs, g.source, 1000.0, eta * eta, isph::DummyPressure::wall,
-                        {0.0, -9.81}},
-                       sys);
-  };
+  auto assemble = [&] { g.assemble_into(sys); };
   assemble();
   EXPECT_TRUE(sys.renumbered);  // the first assembly
   assemble();
@@ -309,8 +312,7 @@ TEST(Ppe, RenumberedOnlyWhenRowsChangeParticles) {
   for (std::size_t i = 0; i < reversed.size(); ++i)
     reversed[i] = static_cast<int>(reversed.size() - 1 - i);
   g.p.permute_fluid(reversed);
-  g.nbr.build(g.p.position, g.p.active, g.p.n_rows(), g.kernel.support());
-  g.pairs.build(g.nbr, g.kernel, g.p.position);
+  g.build_pairs();
   assemble();
   EXPECT_TRUE(sys.renumbered);
   assemble();
