@@ -126,6 +126,33 @@ TEST(SphOperators, PressureGradientEdgeParticlesAreNotExact) {
   EXPECT_GT(isph::norm(out[0] - exact) / isph::norm(exact), 10.0);
 }
 
+// Under a flat free surface (the lattice's top row, p = 0 there, hydrostatic below) Eq. 17
+// returns about half the gradient on the top row: the half of the support above is empty.
+// The renormalised form divides it by the filled fraction, (div r)/2.
+TEST(SphOperators, RenormalisedSurfaceGradientRestoresTheFullGradient) {
+  const Lattice L;
+  const double g = 9.81, top = L.x.back().y;
+  std::vector<double> p(L.x.size());
+  std::vector<std::uint8_t> surface(L.x.size(), 0);
+  for (std::size_t a = 0; a < L.x.size(); ++a) {
+    p[a] = Lattice::rho0 * g * (top - L.x[a].y);
+    if (L.x[a].y > top - 1e-9) surface[a] = 1;
+  }
+  std::vector<Vec2> symmetric(L.x.size()), renormalised(L.x.size());
+  isph::pressure_gradient(L.pairs, L.fields(), p, symmetric);
+  renormalised = symmetric;
+  isph::renormalise_surface_gradient(L.pairs, L.fields(), surface, renormalised);
+  for (int i = 5; i < L.n - 5; ++i) {  // top row away from the side edges
+    const std::size_t a = static_cast<std::size_t>((L.n - 1) * L.n + i);
+    // Exact: (1/rho) dp/dy = -g. Eq. 17 gives 0.4-0.6 of it (one-sided support).
+    EXPECT_NEAR(symmetric[a].y / -g, 0.5, 0.1) << "top-row particle " << i;
+    EXPECT_NEAR(renormalised[a].y / -g, 1.0, 0.1) << "top-row particle " << i;
+    EXPECT_NEAR(renormalised[a].x / g, 0.0, 1e-9) << "top-row particle " << i;
+  }
+  // Rows that are not free surface are left as they are.
+  for (std::size_t a : L.interior) EXPECT_EQ(renormalised[a].y, symmetric[a].y) << a;
+}
+
 TEST(SphOperators, VelocityDivergenceOfLinearField) {
   const Lattice L;
   // u = u0 + J r with div u = J_xx + J_yy = 3 - 1.5 = 1.5 1/s, plus rotation and shear that

@@ -298,6 +298,24 @@ TEST(PaperCases, ReaderRejectsBadReportKeys) {
   EXPECT_NO_THROW(read_case(file, {"report.snapshot_colour=velocity"}));
 }
 
+// "auto" picks the density criterion for the density-invariant source and the position
+// divergence for the other two (docs/numerics.md §4); an explicit choice is kept.
+TEST(PaperCaseKeys, FreeSurfaceCriterionFollowsTheSourceTerm) {
+  const std::string file = kCases + "dambreak_lee2011.toml";
+  EXPECT_EQ(read_case(file, {"ppe.source_term=density"}).ppe.surface_criterion(),
+            SurfaceCriterion::density);
+  EXPECT_EQ(read_case(file, {"ppe.source_term=mixed"}).ppe.surface_criterion(),
+            SurfaceCriterion::position_divergence);
+  EXPECT_EQ(read_case(file, {"ppe.source_term=divergence"}).ppe.surface_criterion(),
+            SurfaceCriterion::position_divergence);
+  EXPECT_EQ(read_case(file, {"ppe.source_term=divergence", "ppe.free_surface_criterion=either"})
+                .ppe.surface_criterion(),
+            SurfaceCriterion::either);
+  EXPECT_EQ(read_case(file, {}).ppe.free_surface_gradient, SurfaceGradient::renormalised);
+  EXPECT_THROW(read_case(file, {"ppe.free_surface_criterion=shape"}), InputError);
+  EXPECT_THROW(read_case(file, {"ppe.free_surface_gradient=corrected"}), InputError);
+}
+
 // A solitary wave over a flat bed keeps its speed sqrt(g (d + H)) within 3 % and its height
 // within 15 % over ten depths of travel (d = 0.1 m, H/d = 0.2, dx = d/15). The crest is
 // tracked on the surface profile, not at single gauges: wave gauges every 0.025 m give eta(x)
@@ -305,7 +323,9 @@ TEST(PaperCases, ReaderRejectsBadReportKeys) {
 // eta > eta_max/2). One gauge's crest time jitters by +-0.05 s (its reading carries about
 // dx/7 of noise on a crest that is 1.6 m long), the centroid of the hump does not. Speed:
 // least-squares slope of the crest position over the travel; height: hump maximum, averaged
-// over the last 10 % of the travel (measured: speed ratio 0.987, height ratio 0.953).
+// over the last 10 % of the travel (measured: speed ratio 0.998, height ratio 1.141; with the
+// density criterion and plain Eq. 17 on the surface, before the auto criterion and the
+// renormalised surface gradient became the defaults: 0.987 and 0.953).
 TEST(PaperSolitaryWave, KeepsSpeedAndHeightOverTenDepths) {
   const double d = 0.1, ratio = 0.2, dx = d / 15.0, x0 = 0.8, travel = 10.0 * d;
   Case c = flat_solitary(d, ratio, dx, x0 + travel + 1.2, x0);

@@ -84,6 +84,10 @@ TEST_P(Hydrostatic, BottomPressureAndNoPenetration) {
     // Reported, not required: the divergence source lets the density drift (E_den grows).
     EXPECT_NEAR(m, 1.0, 0.10);
   }
+  // The step-to-step swing: 0.20 / 0.47 / 0.23 rho g H (density / mixed / divergence) with the
+  // density criterion and the plain Eq. 17 on the surface rows, 0.018 / 0.006 / 0.005 with the
+  // shipped defaults (auto criterion, renormalised surface gradient; docs/numerics.md §4).
+  EXPECT_LT(swing, 0.05) << "the bottom pressure of a still tank must be steady";
   // No fluid particle inside or behind a wall: every one on the fluid side of the wall line.
   const auto& p = sim.particles();
   for (std::size_t a = 0; a < p.n_fluid; ++a) {

@@ -40,14 +40,22 @@ enum class Preconditioner { ilut, jacobi };
 // Krylov method, or auto: Eigen below auto_crossover unknowns, hypre from there on.
 enum class PpeSolver { automatic, eigen, hypre };
 enum class Krylov { bicgstab, gmres };  // the Krylov method around BoomerAMG (hypre only)
+// Which particles are free surface (p = 0), docs/numerics.md §4: rho* < beta rho0 (Shao & Lo
+// 2003), position divergence below a limit (Lee et al. 2008), either, or auto: the density
+// criterion for the density-invariant source, the position divergence for the other two.
+enum class SurfaceCriterion { automatic, density, position_divergence, either };
+// The pressure gradient (Eq. 17) on free-surface particles: as it is, or divided by the
+// fraction of the kernel support that is filled (docs/numerics.md §6).
+enum class SurfaceGradient { renormalised, symmetric };
 
 struct PpeParams {
   SourceTerm source_term = SourceTerm::mixed;
   double theta = 0.03;                   // weight of the density-invariant part (mixed only)
+  SurfaceCriterion free_surface_criterion = SurfaceCriterion::automatic;
   double free_surface_threshold = 0.99;  // beta: rho* < beta rho0 is free surface
-  // 0 (off) or the threshold of the complementary criterion of Lee et al. (2008): a particle
-  // whose position divergence (2 inside a 2D fluid) is below it is free surface too.
-  double free_surface_position_divergence = 0.0;
+  // Lee et al. (2008): a position divergence (2 inside a 2D fluid) below this is free surface.
+  double free_surface_position_divergence = 1.5;
+  SurfaceGradient free_surface_gradient = SurfaceGradient::renormalised;
   PpeSolver solver = PpeSolver::eigen;  // Jacobi-BiCGSTAB unless the case asks otherwise
   Preconditioner preconditioner = Preconditioner::jacobi;  // eigen only
   Krylov krylov = Krylov::bicgstab;      // hypre only
@@ -56,6 +64,13 @@ struct PpeParams {
   double tolerance = 1e-8;               // relative residual
   int max_iterations = 2000;
   double eta_over_h = 0.1;               // eta = 0.1 h in Eq. 19
+
+  // The free-surface criterion in force ("auto" resolved for the source term).
+  SurfaceCriterion surface_criterion() const {
+    if (free_surface_criterion != SurfaceCriterion::automatic) return free_surface_criterion;
+    return source_term == SourceTerm::density ? SurfaceCriterion::density
+                                              : SurfaceCriterion::position_divergence;
+  }
 
   // Weight of the density-invariant part for the chosen source term.
   double density_weight() const {
@@ -185,5 +200,6 @@ struct Case {
 std::string to_string(SourceTerm s);
 std::string to_string(PpeSolver s);     // defined in ppe/linear_solver.cpp
 std::string to_string(Krylov k);
+std::string to_string(SurfaceCriterion s);  // defined in io/case_reader.cpp
 
 }  // namespace isph

@@ -326,9 +326,20 @@ Case read_case(const std::string& path, const std::vector<std::string>& override
          {"mixed", SourceTerm::mixed}},
         SourceTerm::mixed);
     c.ppe.theta = t.in_range("theta", 0.0, 1.0, 0.03);
+    c.ppe.free_surface_criterion = t.choice<SurfaceCriterion>(
+        "free_surface_criterion",
+        {{"auto", SurfaceCriterion::automatic}, {"density", SurfaceCriterion::density},
+         {"position_divergence", SurfaceCriterion::position_divergence},
+         {"either", SurfaceCriterion::either}},
+        SurfaceCriterion::automatic);
     c.ppe.free_surface_threshold = t.in_range("free_surface_threshold", 0.5, 1.0, 0.99);
     c.ppe.free_surface_position_divergence =
-        t.in_range("free_surface_position_divergence", 0.0, 2.0, 0.0);
+        t.in_range("free_surface_position_divergence", 0.5, 2.0, 1.5);
+    c.ppe.free_surface_gradient = t.choice<SurfaceGradient>(
+        "free_surface_gradient",
+        {{"renormalised", SurfaceGradient::renormalised},
+         {"symmetric", SurfaceGradient::symmetric}},
+        SurfaceGradient::renormalised);
     c.ppe.solver = t.choice<PpeSolver>(
         "solver", {{"auto", PpeSolver::automatic}, {"eigen", PpeSolver::eigen},
                    {"hypre", PpeSolver::hypre}},
@@ -528,9 +539,15 @@ toml::table case_to_table(const Case& c, bool resolved_paths) {
                                {"dt_min", c.time.dt_min}});
   t.insert("ppe", toml::table{{"source_term", to_string(c.ppe.source_term)},
                               {"theta", c.ppe.theta},
+                              {"free_surface_criterion",
+                               to_string(c.ppe.free_surface_criterion)},
                               {"free_surface_threshold", c.ppe.free_surface_threshold},
                               {"free_surface_position_divergence",
                                c.ppe.free_surface_position_divergence},
+                              {"free_surface_gradient",
+                               c.ppe.free_surface_gradient == SurfaceGradient::renormalised
+                                   ? "renormalised"
+                                   : "symmetric"},
                               {"solver", to_string(c.ppe.solver)},
                               {"preconditioner", c.ppe.preconditioner == Preconditioner::ilut
                                                      ? "ilut"
@@ -620,6 +637,16 @@ toml::table case_to_table(const Case& c, bool resolved_paths) {
     t.insert("reference", refs);
   }
   return t;
+}
+
+std::string to_string(SurfaceCriterion s) {
+  switch (s) {
+    case SurfaceCriterion::automatic: return "auto";
+    case SurfaceCriterion::density: return "density";
+    case SurfaceCriterion::position_divergence: return "position_divergence";
+    case SurfaceCriterion::either: return "either";
+  }
+  return "?";
 }
 
 }  // namespace isph

@@ -132,18 +132,19 @@ void Simulation::summation_density_and_free_surface() {
   pairs_current_ = true;
   const double rho0 = case_.fluid.rest_density;
   for (std::size_t d = p_.first_dummy(); d < p_.size(); ++d) p_.density[d] = rho0;
-  const double limit = case_.ppe.free_surface_threshold * rho0;
-  for (std::size_t a = 0; a < p_.n_rows(); ++a)
-    p_.free_surface[a] = p_.active[a] && p_.density[a] < limit ? 1 : 0;
-  // Complementary criterion (optional): a layer squeezed to rho* >= beta rho0 still has a
-  // one-sided support, which the position divergence sees.
-  const double div_limit = case_.ppe.free_surface_position_divergence;
-  if (div_limit > 0.0) {
+  const SurfaceCriterion rule = case_.ppe.surface_criterion();
+  const bool by_density = rule != SurfaceCriterion::position_divergence;
+  const bool by_divergence = rule != SurfaceCriterion::density;
+  if (by_divergence)
     position_divergence(pairs_, {p_.position, p_.mass, p_.density},
                         std::span<double>(div_.data(), p_.n_rows()));
-    for (std::size_t a = 0; a < p_.n_rows(); ++a)
-      if (p_.active[a] && div_[a] < div_limit) p_.free_surface[a] = 1;
-  }
+  const double limit = case_.ppe.free_surface_threshold * rho0;
+  const double div_limit = case_.ppe.free_surface_position_divergence;
+  for (std::size_t a = 0; a < p_.n_rows(); ++a)
+    p_.free_surface[a] = p_.active[a] && ((by_density && p_.density[a] < limit) ||
+                                          (by_divergence && div_[a] < div_limit))
+                             ? 1
+                             : 0;
 }
 
 void Simulation::pressure_source(double dt) {
@@ -207,6 +208,9 @@ void Simulation::correct(double dt) {
   StageTimer timer(times_.correction);
   pressure_gradient(pairs_, {p_.position, p_.mass, p_.density}, p_.pressure,
                     std::span<Vec2>(acc_.data(), p_.n_fluid));
+  if (case_.ppe.free_surface_gradient == SurfaceGradient::renormalised)
+    renormalise_surface_gradient(pairs_, {p_.position, p_.mass, p_.density}, p_.free_surface,
+                                 std::span<Vec2>(acc_.data(), p_.n_fluid));
   pairs_current_ = false;  // the positions move to r_{t+1} below
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < p_.n_fluid; ++a) {

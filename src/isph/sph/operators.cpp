@@ -1,5 +1,8 @@
 #include "isph/sph/operators.hpp"
 
+#include <algorithm>
+#include <cstdint>
+
 namespace isph {
 
 void velocity_divergence(const KernelPairs& pairs, SphFields f, std::span<const Vec2> velocity,
@@ -49,16 +52,43 @@ void pressure_gradient(const KernelPairs& pairs, SphFields f, std::span<const do
   }
 }
 
+namespace {
+
+double position_divergence_at(const KernelPairs& pairs, SphFields f, std::size_t a) {
+  double sum = 0.0;
+  for (int k = pairs.begin(a); k < pairs.end(a); ++k) {
+    const int b = pairs.neighbour(k);
+    sum += f.mass[b] / f.density[b] * pairs.factor(k) * norm2(f.position[a] - f.position[b]);
+  }
+  return -sum;
+}
+
+}  // namespace
+
 void position_divergence(const KernelPairs& pairs, SphFields f, std::span<double> out) {
   const std::size_t n = std::min(pairs.n_rows(), out.size());
 #pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < n; ++a) out[a] = position_divergence_at(pairs, f, a);
+}
+
+void renormalise_surface_gradient(const KernelPairs& pairs, SphFields f,
+                                  std::span<const std::uint8_t> surface, std::span<Vec2> grad) {
+  const std::size_t n = std::min<std::size_t>({pairs.n_rows(), surface.size(), grad.size()});
+#pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
-    double sum = 0.0;
+    if (!surface[a]) continue;
+    // M = sum_b (m_b/rho_b) (r_b - r_a) (x) grad_a W_ab = -sum_b V_b F_ab r_ab (x) r_ab.
+    double xx = 0.0, xy = 0.0, yy = 0.0;
     for (int k = pairs.begin(a); k < pairs.end(a); ++k) {
       const int b = pairs.neighbour(k);
-      sum += f.mass[b] / f.density[b] * pairs.factor(k) * norm2(f.position[a] - f.position[b]);
+      const Vec2 r = f.position[a] - f.position[b];
+      const double w = -f.mass[b] / f.density[b] * pairs.factor(k);
+      xx += w * r.x * r.x;
+      xy += w * r.x * r.y;
+      yy += w * r.y * r.y;
     }
-    out[a] = -sum;
+    const double smallest = 0.5 * (xx + yy - std::hypot(xx - yy, 2.0 * xy));
+    grad[a] *= 1.0 / std::clamp(smallest, 0.5, 1.0);
   }
 }
 

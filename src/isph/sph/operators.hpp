@@ -3,6 +3,7 @@
 // Each evaluates rows [0, n_rows) of a set of kernel pairs (sph/kernel_pairs.hpp; the
 // summation density of Eq. 16 comes from KernelPairs::build). `density` holds rho_b for every
 // particle: the summation density for fluid and wall particles, rho0 for dummies.
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -41,6 +42,15 @@ inline double laplacian_coefficient(double factor, double r2, double m_b, double
 // Divergence of position, -sum_b (m_b/rho_b) r_ab . grad_a W_ab: 2 inside a 2D fluid, lower
 // where the kernel support is cut by a free surface (Lee et al. 2008).
 void position_divergence(const KernelPairs& pairs, SphFields f, std::span<double> out);
+
+// On a free-surface particle (p_a = 0) the support is cut and Eq. 17 returns only the filled
+// part of the gradient: half of it for a linear field under a flat surface. Divides grad[a]
+// of each surface row by the filled fraction in the direction of the cut, the smallest
+// eigenvalue of M = sum_b (m_b/rho_b) (r_b - r_a) (x) grad_a W_ab (the identity in a full
+// support, 1/2 across a flat surface), with the factor capped at 2 so that corners and splash
+// particles with few neighbours are not amplified.
+void renormalise_surface_gradient(const KernelPairs& pairs, SphFields f,
+                                  std::span<const std::uint8_t> surface, std::span<Vec2> grad);
 
 // Laplacian of Eq. 19 applied to a field p (used to verify the operator).
 void pressure_laplacian(const KernelPairs& pairs, SphFields f, std::span<const double> pressure,
