@@ -45,7 +45,7 @@ enum class Krylov { bicgstab, gmres };  // the Krylov method around BoomerAMG (h
 // criterion for the density-invariant source, the position divergence for the other two.
 enum class SurfaceCriterion { automatic, density, position_divergence, either };
 // The pressure gradient (Eq. 17) on free-surface particles: as it is, or divided by the
-// fraction of the kernel support that is filled (docs/numerics.md §6).
+// fraction of the kernel support that is filled (docs/numerics.md §4).
 enum class SurfaceGradient { renormalised, symmetric };
 
 struct PpeParams {
