@@ -301,4 +301,24 @@ TEST(SolverKeys, ShortRunWithHypre) {
       << json.substr(0, 600);
 }
 
+// The rule that keeps or rebuilds a reused AMG hierarchy counts iterations, not seconds, so two
+// runs of the same case give the same numbers whatever else the machine is doing (with a rule
+// in seconds they differed: 5145 against 5424 steps on the full Lee case).
+TEST(HypreReuse, RunsAreReproducible) {
+  TempDir tmp;
+  const fs::path file = fs::path(ISPH_SOURCE_DIR) / "cases" / "dambreak_lee2011.toml";
+  std::string probes[2];
+  for (int k = 0; k < 2; ++k) {
+    const fs::path out = tmp / ("out" + std::to_string(k));
+    const CommandResult r = run_isph(
+        {"run", file.string(), "--out", out.string(), "--no-snapshots", "--set",
+         "particles.spacing=0.02", "--set", "ppe.solver=hypre", "--set", "time.end=0.5"},
+        tmp.path());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    probes[k] = read_text(out / "probes.csv");
+  }
+  EXPECT_GT(probes[0].size(), 1000u);
+  EXPECT_EQ(probes[0], probes[1]);
+}
+
 }  // namespace

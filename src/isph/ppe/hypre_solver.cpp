@@ -181,15 +181,13 @@ class HypreSolver final : public LinearSolver {
 
     // Rebuild once the iterations a kept hierarchy has cost beyond those of a fresh one add
     // up to the price of a setup (amortisation), or once one solve needs reuse_factor x more.
-    const double per_iteration = r.iterations > 0 ? r.solve_seconds / r.iterations : 0.0;
     if (fresh) {
       reference_iterations_ = std::max(1, since_setup);
-      setup_price_ = r.setup_seconds;
-      excess_seconds_ = 0.0;
+      excess_iterations_ = 0;
       rebuild_next_ = false;
     } else {
-      excess_seconds_ += std::max(0, r.iterations - reference_iterations_) * per_iteration;
-      rebuild_next_ = excess_seconds_ >= setup_price_ ||
+      excess_iterations_ += std::max(0, r.iterations - reference_iterations_);
+      rebuild_next_ = excess_iterations_ >= o_.setup_iterations ||
                       r.iterations > o_.reuse_factor * reference_iterations_;
     }
     return r;
@@ -307,8 +305,7 @@ class HypreSolver final : public LinearSolver {
   HYPRE_Solver amg_ = nullptr;
   int amg_rows_ = -1;
   int reference_iterations_ = 1;
-  double setup_price_ = 0.0;     // seconds of the last setup (incl. its hand-over)
-  double excess_seconds_ = 0.0;  // iterations beyond the fresh count since, in seconds
+  int excess_iterations_ = 0;  // iterations beyond the fresh count since the last setup
   bool rebuild_next_ = false;
 };
 
