@@ -130,7 +130,7 @@ class HypreSolver final : public LinearSolver {
     auto t0 = Clock::now();
     load(A, b, x);
     const bool reuse =
-        o_.reuse_setup && n < o_.small_rows && amg_ && amg_rows_ == n && !rebuild_next_;
+        o_.reuse_setup && amg_ && amg_rows_ == n && !rebuild_next_;
     if (!reuse) build_amg(n);
     r.setup_reused = reuse;
     r.setup_seconds = seconds_since(t0);
