@@ -128,7 +128,8 @@ TEST(SphOperators, PressureGradientEdgeParticlesAreNotExact) {
 
 // Under a flat free surface (the lattice's top row, p = 0 there, hydrostatic below) Eq. 17
 // returns about half the gradient on the top row: the half of the support above is empty.
-// The renormalised form divides it by the filled fraction, (div r)/2.
+// The renormalised form divides it by the filled fraction across the cut, the smallest
+// eigenvalue of M = sum_b V_b (r_b - r_a) (x) grad_a W_ab.
 TEST(SphOperators, RenormalisedSurfaceGradientRestoresTheFullGradient) {
   const Lattice L;
   const double g = 9.81, top = L.x.back().y;

@@ -298,8 +298,9 @@ TEST(PaperCases, ReaderRejectsBadReportKeys) {
   EXPECT_NO_THROW(read_case(file, {"report.snapshot_colour=velocity"}));
 }
 
-// "auto" picks the density criterion for the density-invariant source and the position
-// divergence for the other two (docs/numerics.md §4); an explicit choice is kept.
+// "auto" picks the density criterion for the density-invariant source (and mixed with
+// theta >= 0.2) and the position divergence otherwise (docs/numerics.md §4); an explicit
+// choice is kept.
 TEST(PaperCaseKeys, FreeSurfaceCriterionFollowsTheSourceTerm) {
   const std::string file = kCases + "dambreak_lee2011.toml";
   EXPECT_EQ(read_case(file, {"ppe.source_term=density"}).ppe.surface_criterion(),
@@ -308,6 +309,9 @@ TEST(PaperCaseKeys, FreeSurfaceCriterionFollowsTheSourceTerm) {
             SurfaceCriterion::position_divergence);
   EXPECT_EQ(read_case(file, {"ppe.source_term=divergence"}).ppe.surface_criterion(),
             SurfaceCriterion::position_divergence);
+  // A mixed source whose density part dominates is treated as the density source.
+  EXPECT_EQ(read_case(file, {"ppe.source_term=mixed", "ppe.theta=0.5"}).ppe.surface_criterion(),
+            SurfaceCriterion::density);
   EXPECT_EQ(read_case(file, {"ppe.source_term=divergence", "ppe.free_surface_criterion=either"})
                 .ppe.surface_criterion(),
             SurfaceCriterion::either);

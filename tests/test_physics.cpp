@@ -85,7 +85,7 @@ TEST_P(Hydrostatic, BottomPressureAndNoPenetration) {
     EXPECT_NEAR(m, 1.0, 0.10);
   }
   // The step-to-step swing: 0.20 / 0.47 / 0.23 rho g H (density / mixed / divergence) with the
-  // density criterion and the plain Eq. 17 on the surface rows, 0.018 / 0.006 / 0.005 with the
+  // density criterion and the plain Eq. 17 on the surface rows, 0.021 / 0.0044 / 0.0053 with the
   // shipped defaults (auto criterion, renormalised surface gradient; docs/numerics.md §4).
   EXPECT_LT(swing, 0.05) << "the bottom pressure of a still tank must be steady";
   // No fluid particle inside or behind a wall: every one on the fluid side of the wall line.

@@ -113,8 +113,9 @@ inline Case still_water_case(double width, double depth, double dx, double wall_
   return c;
 }
 
-// The PPE of the first step of still water, as Simulation assembles it: summation density,
-// free surface by rho < beta rho0, u* = g dt for fluid particles (walls at rest) and the
+// The PPE of the first step of still water, as Simulation assembles it but with the density
+// criterion for the free surface (rho < beta rho0; on the initial lattice both criteria flag
+// the top row), u* = g dt for fluid particles (walls at rest) and the
 // divergence source. With dt = 1e-3; the solution does not depend on it (source and u* scale
 // alike). Fills the particles' densities and free-surface flags and the neighbour list.
 inline void assemble_still_water_ppe(const Case& c, Particles& p, const CubicSpline& kernel,

@@ -41,8 +41,8 @@ enum class Preconditioner { ilut, jacobi };
 enum class PpeSolver { automatic, eigen, hypre };
 enum class Krylov { bicgstab, gmres };  // the Krylov method around BoomerAMG (hypre only)
 // Which particles are free surface (p = 0), docs/numerics.md §4: rho* < beta rho0 (Shao & Lo
-// 2003), position divergence below a limit (Lee et al. 2008), either, or auto: the density
-// criterion for the density-invariant source, the position divergence for the other two.
+// 2003), position divergence below a limit (Lee et al. 2008), either, or auto (see
+// PpeParams::surface_criterion()).
 enum class SurfaceCriterion { automatic, density, position_divergence, either };
 // The pressure gradient (Eq. 17) on free-surface particles: as it is, or divided by the
 // fraction of the kernel support that is filled (docs/numerics.md §4).
@@ -65,11 +65,15 @@ struct PpeParams {
   int max_iterations = 2000;
   double eta_over_h = 0.1;               // eta = 0.1 h in Eq. 19
 
-  // The free-surface criterion in force ("auto" resolved for the source term).
+  // The free-surface criterion in force: "auto" is the density criterion where the density
+  // part of the source dominates (theta >= 0.2: density, and mixed with a large theta), the
+  // position divergence otherwise. Measured in the still tank (docs/numerics.md §4): mixed
+  // with the position divergence is calm at theta 0.03-0.1 and fails from theta 0.7; with the
+  // density criterion it swings at theta 0.1 and is calm from 0.3.
   SurfaceCriterion surface_criterion() const {
     if (free_surface_criterion != SurfaceCriterion::automatic) return free_surface_criterion;
-    return source_term == SourceTerm::density ? SurfaceCriterion::density
-                                              : SurfaceCriterion::position_divergence;
+    return density_weight() >= 0.2 ? SurfaceCriterion::density
+                                   : SurfaceCriterion::position_divergence;
   }
 
   // Weight of the density-invariant part for the chosen source term.

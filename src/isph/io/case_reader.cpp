@@ -333,6 +333,11 @@ Case read_case(const std::string& path, const std::vector<std::string>& override
          {"either", SurfaceCriterion::either}},
         SurfaceCriterion::automatic);
     c.ppe.free_surface_threshold = t.in_range("free_surface_threshold", 0.5, 1.0, 0.99);
+    if (const toml::node* n = t.node("free_surface_position_divergence");
+        n && n->value<double>() == 0.0)
+      fail(ctx, "ppe.free_surface_position_divergence", n,
+           "0 no longer turns the position-divergence criterion off; choose the criterion with "
+           "free_surface_criterion = \"density\" (or \"position_divergence\", \"either\")");
     c.ppe.free_surface_position_divergence =
         t.in_range("free_surface_position_divergence", 0.5, 2.0, 1.5);
     c.ppe.free_surface_gradient = t.choice<SurfaceGradient>(

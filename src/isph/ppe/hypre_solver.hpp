@@ -21,7 +21,8 @@ struct HypreOptions {
   // setup_iterations (what one setup costs, in iterations), or one solve needs more than
   // reuse_factor x the fresh iterations. Counted in iterations, not seconds, so the choice,
   // and with it the result, does not depend on the machine's load. A setup costs 7.2
-  // iterations on the Lee case (3,800 rows: 4.0 ms against 0.52 ms) and about 11 at 1e4 rows.
+  // iterations on the Lee case (3,800 rows: a fresh step's setup 4.0 ms against 0.27 ms for a
+  // kept one, 0.52 ms per iteration) and about 11 at 1e4 rows.
   bool reuse_setup = true;
   double reuse_factor = 3.0;
   int setup_iterations = 8;

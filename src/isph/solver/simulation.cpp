@@ -120,7 +120,7 @@ void Simulation::predict(double dt) {
   }
 }
 
-// Eq. 16 at r*, and the density criterion for the free surface (fluid and wall particles).
+// Eq. 16 at r*, and the free surface (fluid and wall particles) by ppe.free_surface_criterion.
 void Simulation::summation_density_and_free_surface() {
   {
     StageTimer timer(times_.neighbours);
