@@ -36,10 +36,11 @@ struct HypreOptions {
   // Setup reuse applies at every size. At 1e6 rows a kept hierarchy takes 4-15 iterations
   // instead of 4-6, and still saves 15 % of the step (docs/performance.md, third round; with
   // the free-surface flags toggling, before that round, it took 11-22 and was restricted to
-  // small systems). Systems below small_rows rows use small_strong_threshold and small_aggressive_levels
-  // instead: there the setup, not the iterations, dominates. On the Lee dam break (3,900 rows)
-  // 0.5 and one aggressive level cut the setup ~10x and the solve ~2x against 0.25 and none;
-  // at 1e6 rows they take 20 iterations instead of 4-5 (docs/performance.md).
+  // small systems). Systems below small_rows rows use small_strong_threshold and
+  // small_aggressive_levels instead: there the setup, not the iterations, dominates. On the
+  // Lee dam break (3,900 rows) 0.5 and one aggressive level cut the setup ~10x and the solve
+  // ~2x against 0.25 and none; at 1e6 rows they take 20 iterations instead of 4-5
+  // (docs/performance.md).
   int small_rows = 200000;
   double small_strong_threshold = 0.5;
   int small_aggressive_levels = 1;

@@ -54,13 +54,25 @@ void pressure_gradient(const KernelPairs& pairs, SphFields f, std::span<const do
 
 namespace {
 
-double position_divergence_at(const KernelPairs& pairs, SphFields f, std::size_t a) {
-  double sum = 0.0;
+// M = sum_b (m_b/rho_b) (r_b - r_a) (x) grad_a W_ab = -sum_b V_b F_ab r_ab (x) r_ab (symmetric):
+// the identity in a full 2D support. Its trace is the position divergence.
+struct SupportMoment {
+  double xx = 0.0, xy = 0.0, yy = 0.0;
+  double trace() const { return xx + yy; }
+  double smallest_eigenvalue() const { return 0.5 * (xx + yy - std::hypot(xx - yy, 2.0 * xy)); }
+};
+
+SupportMoment support_moment(const KernelPairs& pairs, SphFields f, std::size_t a) {
+  SupportMoment m;
   for (int k = pairs.begin(a); k < pairs.end(a); ++k) {
     const int b = pairs.neighbour(k);
-    sum += f.mass[b] / f.density[b] * pairs.factor(k) * norm2(f.position[a] - f.position[b]);
+    const Vec2 r = f.position[a] - f.position[b];
+    const double w = -f.mass[b] / f.density[b] * pairs.factor(k);
+    m.xx += w * r.x * r.x;
+    m.xy += w * r.x * r.y;
+    m.yy += w * r.y * r.y;
   }
-  return -sum;
+  return m;
 }
 
 }  // namespace
@@ -68,7 +80,7 @@ double position_divergence_at(const KernelPairs& pairs, SphFields f, std::size_t
 void position_divergence(const KernelPairs& pairs, SphFields f, std::span<double> out) {
   const std::size_t n = std::min(pairs.n_rows(), out.size());
 #pragma omp parallel for schedule(static)
-  for (std::size_t a = 0; a < n; ++a) out[a] = position_divergence_at(pairs, f, a);
+  for (std::size_t a = 0; a < n; ++a) out[a] = support_moment(pairs, f, a).trace();
 }
 
 void renormalise_surface_gradient(const KernelPairs& pairs, SphFields f,
@@ -77,18 +89,8 @@ void renormalise_surface_gradient(const KernelPairs& pairs, SphFields f,
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
     if (!surface[a]) continue;
-    // M = sum_b (m_b/rho_b) (r_b - r_a) (x) grad_a W_ab = -sum_b V_b F_ab r_ab (x) r_ab.
-    double xx = 0.0, xy = 0.0, yy = 0.0;
-    for (int k = pairs.begin(a); k < pairs.end(a); ++k) {
-      const int b = pairs.neighbour(k);
-      const Vec2 r = f.position[a] - f.position[b];
-      const double w = -f.mass[b] / f.density[b] * pairs.factor(k);
-      xx += w * r.x * r.x;
-      xy += w * r.x * r.y;
-      yy += w * r.y * r.y;
-    }
-    const double smallest = 0.5 * (xx + yy - std::hypot(xx - yy, 2.0 * xy));
-    grad[a] *= 1.0 / std::clamp(smallest, 0.5, 1.0);
+    const double filled = support_moment(pairs, f, a).smallest_eigenvalue();
+    grad[a] *= 1.0 / std::clamp(filled, 0.5, 1.0);
   }
 }
 
