@@ -19,6 +19,7 @@
 #include "isph/cases/builder.hpp"
 #include "isph/io/case_reader.hpp"
 #include "isph/io/runner.hpp"
+#include "isph/ppe/hypre_solver.hpp"
 #include "isph/solver/simulation.hpp"
 
 namespace {
@@ -342,6 +343,7 @@ int study(const std::string& file, const std::string& out, const std::vector<std
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (isph::is_solver_worker(argc, argv)) return isph::run_solver_worker();
   CLI::App app{"isph: incompressible SPH for violent free-surface flows"};
   app.set_version_flag("--version", std::string("isph ") + ISPH_VERSION);
   app.require_subcommand(1);

@@ -462,6 +462,7 @@ void register_all() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (isph::is_solver_worker(argc, argv)) return isph::run_solver_worker();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   register_all();

@@ -6,10 +6,12 @@
 # PPE iterations, the peak memory per particle (/usr/bin/time -v) and the thread speed-up.
 #
 # Usage: bench/run_scaling.sh [-b BUILD_DIR] [-o OUT_DIR] [-n "1e4 1e5 1e6"] [-k STEPS]
-#                             [-t "1 2"] [-r REPEATS] [-- extra isph run arguments]
+#                             [-t "1 2"] [-r REPEATS] [-m] [-- extra isph run arguments]
 #   e.g. bench/run_scaling.sh -n "1e4 1e5" -k 50 -- --set ppe.solver=hypre
 # Environment: none needed; OMP_NUM_THREADS is set per run from -t.
 # A size may carry its own step count as N:K, e.g. -n "1e4:200 1e5:50 1e6:10".
+# -m: as many hypre solver ranks as threads (--set ppe.solver_ranks=T), so that T threads
+# means T cores for the whole step (Debian's hypre has no OpenMP).
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -20,7 +22,8 @@ sizes="1e4 1e5 1e6"
 steps=20
 threads="1 2"
 repeats=1
-while getopts "b:o:n:k:t:r:h" opt; do
+match_ranks=0
+while getopts "b:o:n:k:t:r:mh" opt; do
   case "$opt" in
     b) build="$OPTARG" ;;
     o) out="$OPTARG" ;;
@@ -28,7 +31,8 @@ while getopts "b:o:n:k:t:r:h" opt; do
     k) steps="$OPTARG" ;;
     t) threads="$OPTARG" ;;
     r) repeats="$OPTARG" ;;
-    h) sed -n '2,14p' "$0"; exit 0 ;;
+    m) match_ranks=1 ;;
+    h) sed -n '2,16p' "$0"; exit 0 ;;
     *) exit 2 ;;
   esac
 done
@@ -43,7 +47,7 @@ case_file="$root/cases/dambreak_lee2011.toml"
 mkdir -p "$out"
 
 echo "# machine: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores"
-echo "# isph: $("$isph" --version 2>&1), case: $case_file, extra: ${extra[*]:-none}"
+echo "# isph: $("$isph" --version 2>&1), case: $case_file, solver ranks = threads: $([[ $match_ranks == 1 ]] && echo yes || echo no), extra: ${extra[*]:-none}"
 
 results="$out/results.jsonl"
 : > "$results"
@@ -56,10 +60,12 @@ for spec in $sizes; do
     for ((rep = 1; rep <= repeats; ++rep)); do
       dir="$out/N${n}_t${t}_r${rep}"
       rm -rf "$dir"
+      ranks=()
+      [[ "$match_ranks" == 1 ]] && ranks=(--set ppe.solver_ranks="$t")
       set +e
       OMP_NUM_THREADS="$t" /usr/bin/time -v -o "$dir.time" \
         "$isph" run "$case_file" --out "$dir" --no-snapshots \
-        --set particles.spacing="$dx" --set time.max_steps="$k" "${extra[@]}" \
+        --set particles.spacing="$dx" --set time.max_steps="$k" "${ranks[@]}" "${extra[@]}" \
         2> "$dir.log"
       rc=$?
       set -e

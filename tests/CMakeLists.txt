@@ -8,8 +8,9 @@ add_executable(isph_tests
   test_cli.cpp
   test_physics.cpp
   test_paper_cases.cpp
+  test_main.cpp
 )
-target_link_libraries(isph_tests PRIVATE isph_core GTest::gtest_main)
+target_link_libraries(isph_tests PRIVATE isph_core GTest::gtest)
 target_compile_definitions(isph_tests PRIVATE
   ISPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ISPH_BINARY="$<TARGET_FILE:isph>")

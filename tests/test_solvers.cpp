@@ -6,6 +6,7 @@
 #include <Eigen/SparseLU>
 #include <cmath>
 #include <regex>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <toml++/toml.h>
@@ -70,6 +71,8 @@ std::vector<Config> all_configs() {
   add("eigen+ilut", PpeSolver::eigen, Preconditioner::ilut, Krylov::bicgstab, 1500);
   add("hypre+bicgstab", PpeSolver::hypre, Preconditioner::jacobi, Krylov::bicgstab, 1500);
   add("hypre+gmres", PpeSolver::hypre, Preconditioner::jacobi, Krylov::gmres, 1500);
+  add("hypre+bicgstab, 2 ranks", PpeSolver::hypre, Preconditioner::jacobi, Krylov::bicgstab, 1500);
+  out.back().params.solver_ranks = 2;
   add("auto->hypre", PpeSolver::automatic, Preconditioner::jacobi, Krylov::bicgstab, 0);
   add("auto->eigen", PpeSolver::automatic, Preconditioner::jacobi, Krylov::bicgstab, 2000000000);
   return out;
@@ -207,10 +210,12 @@ TEST(HypreReuse, SameSizeReusesAndNewSizeRebuilds) {
   const isph::PpeSystem sys = still_water_system(0.4);
   const isph::PpeSystem other = still_water_system(0.3);
   ASSERT_NE(sys.matrix.rows(), other.matrix.rows());
+  for (int ranks : {1, 2})
   for (isph::Krylov k : {isph::Krylov::bicgstab, isph::Krylov::gmres}) {
-    SCOPED_TRACE(isph::to_string(k));
+    SCOPED_TRACE(isph::to_string(k) + " on " + std::to_string(ranks) + " rank(s)");
     isph::PpeParams params;
     params.solver = isph::PpeSolver::hypre;
+    params.solver_ranks = ranks;
     params.krylov = k;
     params.amg_reuse = true;
     params.tolerance = kTolerance;
@@ -299,6 +304,55 @@ TEST(SolverKeys, ShortRunWithHypre) {
   EXPECT_TRUE(std::regex_search(
       json, std::regex(R"("linear_solver"\s*:\s*"hypre-boomeramg-bicgstab")")))
       << json.substr(0, 600);
+}
+
+TEST(SolverKeys, SolverRanksOutOfRangeIsAnError) {
+  TempDir tmp;
+  const CommandResult r =
+      run_isph({"check", hydrostatic_case().string(), "--set", "ppe.solver_ranks=0"}, tmp.path());
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("ppe.solver_ranks"), std::string::npos) << r.err;
+}
+
+// The solve on two MPI ranks (a worker process spawned by the run) against the same run on
+// one: the distributed BoomerAMG coarsens each rank's rows on its own, so the iterates differ
+// and the runs agree to the solver tolerance, not bitwise. Measured on this case to 0.6 s
+// (712 steps, through the impact on the right wall): probe pressures within 1.4 Pa of each
+// other against a largest 40.2 kPa (3.5e-5), kinetic energy within 6.5e-6 relative.
+TEST(SolverKeys, TwoSolverRanksGiveTheOneRankRun) {
+  TempDir tmp;
+  const fs::path file = fs::path(ISPH_SOURCE_DIR) / "cases" / "dambreak_lee2011.toml";
+  std::vector<std::vector<double>> probe(2);
+  for (int ranks : {1, 2}) {
+    const fs::path out = tmp / ("out" + std::to_string(ranks));
+    const CommandResult r = run_isph(
+        {"run", file.string(), "--out", out.string(), "--no-snapshots", "--set",
+         "particles.spacing=0.02", "--set", "ppe.solver=hypre", "--set", "time.end=0.6",
+         "--set", "ppe.solver_ranks=" + std::to_string(ranks)},
+        tmp.path());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::string json = read_text(out / "run.json");
+    if (ranks == 2) {
+      EXPECT_NE(json.find("hypre-boomeramg-bicgstab on 2 MPI ranks"), std::string::npos)
+          << json.substr(0, 600);
+    }
+    std::istringstream csv(read_text(out / "probes.csv"));
+    std::string line;
+    std::getline(csv, line);  // header
+    while (std::getline(csv, line)) {
+      const auto comma = line.find(',');
+      probe[ranks - 1].push_back(std::stod(line.substr(comma + 1)));
+    }
+  }
+  ASSERT_EQ(probe[0].size(), probe[1].size());
+  ASSERT_GT(probe[0].size(), 5u);
+  double scale = 0.0, diff = 0.0;
+  for (std::size_t i = 0; i < probe[0].size(); ++i) {
+    scale = std::max(scale, std::abs(probe[0][i]));
+    diff = std::max(diff, std::abs(probe[0][i] - probe[1][i]));
+  }
+  EXPECT_GT(scale, 1e4);
+  EXPECT_LT(diff, 2e-4 * scale);
 }
 
 // The rule that keeps or rebuilds a reused AMG hierarchy counts iterations, not seconds, so two

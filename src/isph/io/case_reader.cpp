@@ -361,6 +361,12 @@ Case read_case(const std::string& path, const std::vector<std::string>& override
       c.ppe.auto_crossover = static_cast<int>(crossover);
     }
     c.ppe.amg_reuse = t.boolean("amg_reuse", c.ppe.amg_reuse);
+    {
+      const long ranks = t.integer("solver_ranks", c.ppe.solver_ranks);
+      if (ranks < 1 || ranks > 256)
+        fail(ctx, "ppe.solver_ranks", t.node("solver_ranks"), "must lie in [1, 256]");
+      c.ppe.solver_ranks = static_cast<int>(ranks);
+    }
     c.ppe.tolerance = t.in_range("tolerance", 1e-14, 1e-1, 1e-8);
     c.ppe.max_iterations = static_cast<int>(t.integer("max_iterations", 2000));
     if (c.ppe.max_iterations < 1)
@@ -560,6 +566,7 @@ toml::table case_to_table(const Case& c, bool resolved_paths) {
                               {"krylov", to_string(c.ppe.krylov)},
                               {"auto_crossover", c.ppe.auto_crossover},
                               {"amg_reuse", c.ppe.amg_reuse},
+                              {"solver_ranks", c.ppe.solver_ranks},
                               {"tolerance", c.ppe.tolerance},
                               {"max_iterations", c.ppe.max_iterations},
                               {"eta_over_h", c.ppe.eta_over_h}});

@@ -1,8 +1,12 @@
 #include "isph/ppe/hypre_solver.hpp"
 
-// hypre is built with MPI on Debian; one rank, MPI_COMM_SELF, so a run under mpirun with
-// several ranks still solves each rank's own system.
+// hypre is built with MPI (and without OpenMP) on Debian. One rank solves on MPI_COMM_SELF, so
+// a run under mpirun with several ranks still solves each rank's own system. With
+// HypreOptions::ranks > 1 the solver spawns ranks - 1 worker processes of this program
+// (MPI_Comm_spawn from a singleton, no mpirun needed) and distributes the rows of each system
+// over them: that is how the solve uses more than one core.
 #include <mpi.h>
+#include <unistd.h>
 
 #include <HYPRE.h>
 #include <HYPRE_krylov.h>
@@ -16,7 +20,10 @@
 #include <fmt/format.h>
 #include <mutex>
 #include <stdexcept>
+#include <string_view>
+#include <thread>
 #include <type_traits>
+#include <vector>
 
 namespace isph {
 
@@ -44,93 +51,337 @@ HYPRE_Int keep_setup(HYPRE_Solver, HYPRE_ParCSRMatrix, HYPRE_ParVector, HYPRE_Pa
   return 0;
 }
 
-// The system in hypre's sequential ParCSR form: one rank owns every row, no off-process
-// part; the diagonal comes first in each row, as hypre's smoothers expect.
-hypre_ParCSRMatrix* to_parcsr(const SparseMatrix& A) {
-  const int n = static_cast<int>(A.rows());
-  const int* outer = A.outerIndexPtr();
-  const int* inner = A.innerIndexPtr();
-  const double* value = A.valuePtr();
-  const int* row_nnz = A.innerNonZeroPtr();  // null when compressed
-  auto row_begin = [&](int i) { return outer[i]; };
-  auto row_end = [&](int i) { return row_nnz ? outer[i] + row_nnz[i] : outer[i + 1]; };
-  int nnz = 0;
-  for (int i = 0; i < n; ++i) {
-    nnz += row_end(i) - row_begin(i);
+// Rows [lo, hi) of an n x n system: local row i has the entries [begin[i], end[i]) of col
+// (global column numbers) and val.
+struct LocalRows {
+  int n = 0, lo = 0, hi = 0;
+  const int* begin = nullptr;
+  const int* end = nullptr;
+  const int* col = nullptr;
+  const double* val = nullptr;
+};
+
+// This rank's rows in hypre's ParCSR form: columns in [lo, hi) go to the diagonal block (the
+// diagonal first in each row, as hypre's smoothers expect), the others to the off-process
+// block, numbered by their place in the sorted list of such columns.
+hypre_ParCSRMatrix* to_parcsr(MPI_Comm comm, const LocalRows& R) {
+  const int m = R.hi - R.lo;
+  std::vector<int> offd_cols;
+  int nnz_diag = 0;
+  for (int i = 0; i < m; ++i) {
     bool has_diagonal = false;
-    for (int k = row_begin(i); k < row_end(i); ++k) has_diagonal |= inner[k] == i;
-    if (!has_diagonal) ++nnz;  // an explicit zero diagonal (never the case for the PPE)
+    for (int k = R.begin[i]; k < R.end[i]; ++k) {
+      const int j = R.col[k];
+      if (j >= R.lo && j < R.hi) {
+        ++nnz_diag;
+        has_diagonal |= j == R.lo + i;
+      } else {
+        offd_cols.push_back(j);
+      }
+    }
+    if (!has_diagonal) ++nnz_diag;  // an explicit zero diagonal (never the case for the PPE)
   }
-  HYPRE_BigInt starts[2] = {0, n};
-  hypre_ParCSRMatrix* P = hypre_ParCSRMatrixCreate(MPI_COMM_SELF, n, n, starts, starts, 0, nnz, 0);
+  const int nnz_offd = static_cast<int>(offd_cols.size());
+  std::sort(offd_cols.begin(), offd_cols.end());
+  offd_cols.erase(std::unique(offd_cols.begin(), offd_cols.end()), offd_cols.end());
+  const int n_offd = static_cast<int>(offd_cols.size());
+
+  HYPRE_BigInt starts[2] = {R.lo, R.hi};
+  hypre_ParCSRMatrix* P =
+      hypre_ParCSRMatrixCreate(comm, R.n, R.n, starts, starts, n_offd, nnz_diag, nnz_offd);
   hypre_ParCSRMatrixInitialize(P);
+  if (n_offd > 0 && !hypre_ParCSRMatrixColMapOffd(P))
+    hypre_ParCSRMatrixColMapOffd(P) = hypre_CTAlloc(HYPRE_BigInt, n_offd, HYPRE_MEMORY_HOST);
+  std::copy(offd_cols.begin(), offd_cols.end(), hypre_ParCSRMatrixColMapOffd(P));
   hypre_CSRMatrix* diag = hypre_ParCSRMatrixDiag(P);
+  hypre_CSRMatrix* offd = hypre_ParCSRMatrixOffd(P);
   int* di = hypre_CSRMatrixI(diag);
   int* dj = hypre_CSRMatrixJ(diag);
   double* dv = hypre_CSRMatrixData(diag);
-  // Row offsets first (sequential prefix sum), then the rows in parallel.
+  int* oi = hypre_CSRMatrixI(offd);
+  int* oj = hypre_CSRMatrixJ(offd);
+  double* ov = hypre_CSRMatrixData(offd);
+  // Row offsets first (sequential prefix sums), then the rows in parallel.
   di[0] = 0;
-  for (int i = 0; i < n; ++i) {
-    int m = row_end(i) - row_begin(i);
+  oi[0] = 0;
+  for (int i = 0; i < m; ++i) {
+    int nd = 0;
     bool has_diagonal = false;
-    for (int k = row_begin(i); k < row_end(i); ++k) has_diagonal |= inner[k] == i;
-    di[i + 1] = di[i] + m + (has_diagonal ? 0 : 1);
+    for (int k = R.begin[i]; k < R.end[i]; ++k) {
+      const int j = R.col[k];
+      if (j >= R.lo && j < R.hi) {
+        ++nd;
+        has_diagonal |= j == R.lo + i;
+      }
+    }
+    di[i + 1] = di[i] + nd + (has_diagonal ? 0 : 1);
+    oi[i + 1] = oi[i] + (R.end[i] - R.begin[i] - nd);
   }
 #pragma omp parallel for schedule(static)
-  for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < m; ++i) {
     int w = di[i] + 1;
+    int o = oi[i];
     dj[di[i]] = i;
     dv[di[i]] = 0.0;
-    for (int k = row_begin(i); k < row_end(i); ++k) {
-      if (inner[k] == i) {
-        dv[di[i]] = value[k];
-      } else {
-        dj[w] = inner[k];
-        dv[w] = value[k];
+    for (int k = R.begin[i]; k < R.end[i]; ++k) {
+      const int j = R.col[k];
+      if (j == R.lo + i) {
+        dv[di[i]] = R.val[k];
+      } else if (j >= R.lo && j < R.hi) {
+        dj[w] = j - R.lo;
+        dv[w] = R.val[k];
         ++w;
+      } else {
+        oj[o] = static_cast<int>(std::lower_bound(offd_cols.begin(), offd_cols.end(), j) -
+                                 offd_cols.begin());
+        ov[o] = R.val[k];
+        ++o;
       }
     }
   }
   hypre_CSRMatrixSetRownnz(diag);
+  hypre_CSRMatrixSetRownnz(offd);
   hypre_ParCSRMatrixSetNumNonzeros(P);
   hypre_ParCSRMatrixSetDNumNonzeros(P);
   hypre_MatvecCommPkgCreate(P);
   return P;
 }
 
-hypre_ParVector* make_vector(int n) {
-  HYPRE_BigInt starts[2] = {0, n};
-  hypre_ParVector* v = hypre_ParVectorCreate(MPI_COMM_SELF, n, starts);
+hypre_ParVector* make_vector(MPI_Comm comm, int n, int lo, int hi) {
+  HYPRE_BigInt starts[2] = {lo, hi};
+  hypre_ParVector* v = hypre_ParVectorCreate(comm, n, starts);
   hypre_ParVectorInitialize(v);
   return v;
 }
 
 double* data_of(hypre_ParVector* v) { return hypre_VectorData(hypre_ParVectorLocalVector(v)); }
 
+// Messages between the solving process (rank 0) and its workers (ranks 1..).
+constexpr int kTagHeader = 1;
+constexpr int kTagData = 2;
+constexpr int kTagResult = 3;
+struct Header {
+  int command = 0;  // kSolve or kFinish
+  int n = 0, lo = 0, hi = 0;
+  long long nnz = 0;
+  int numbering_changed = 0;
+};
+constexpr int kSolve = 1;
+constexpr int kFinish = 2;
+
+// rows [lo, hi) of n rows split evenly over size ranks
+int part_start(int n, int size, int rank) {
+  return static_cast<int>(static_cast<long long>(n) * rank / size);
+}
+
+// One rank's share of the solve. Every rank of comm runs solve_part() on its rows with the
+// same sequence of calls; rank 0 takes each decision (converged, rebuild) and broadcasts it,
+// so the ranks cannot disagree through round-off.
 class HypreSolver final : public LinearSolver {
  public:
-  explicit HypreSolver(const HypreOptions& o) : o_(o) { ensure_hypre_initialised(); }
+  // The solving process: alone (options.ranks == 1) or with options.ranks - 1 workers.
+  explicit HypreSolver(const HypreOptions& o) : o_(o) {
+    ensure_hypre_initialised();
+    if (o_.ranks > 1) spawn_workers();
+  }
+  // A worker, on the communicator its parent merged.
+  HypreSolver(const HypreOptions& o, MPI_Comm comm) : o_(o), comm_(comm) {
+    MPI_Comm_rank(comm_, &rank_);
+    MPI_Comm_size(comm_, &size_);
+  }
   ~HypreSolver() override {
     destroy_amg();
     destroy_system();
+    if (rank_ == 0 && size_ > 1) {
+      Header h;
+      h.command = kFinish;
+      for (int k = 1; k < size_; ++k) MPI_Send(&h, sizeof h, MPI_BYTE, k, kTagHeader, comm_);
+      MPI_Comm_free(&comm_);
+      MPI_Comm_disconnect(&inter_);
+    }
   }
   HypreSolver(const HypreSolver&) = delete;
   HypreSolver& operator=(const HypreSolver&) = delete;
 
   SolveReport solve(const SparseMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x) override {
-    SolveReport r;
     const int n = static_cast<int>(A.rows());
     if (b.squaredNorm() == 0.0) {
       x.setZero();
+      SolveReport r;
       r.converged = true;
       return r;
     }
     if (x.size() != n) x = Eigen::VectorXd::Zero(n);
-
     auto t0 = Clock::now();
-    load(A, b, x);
-    const bool reuse =
-        o_.reuse_setup && amg_ && amg_rows_ == n && !rebuild_next_;
+    const int* outer = A.outerIndexPtr();
+    const int* row_nnz = A.innerNonZeroPtr();  // null when compressed
+    ends_.resize(n);
+    for (int i = 0; i < n; ++i) ends_[i] = row_nnz ? outer[i] + row_nnz[i] : outer[i + 1];
+    // The workers' rows, packed and sent before this rank loads its own. The buffers are kept
+    // from step to step: fresh ones cost page faults that, at 1e6 rows, took longer than the
+    // transfer.
+    for (int k = 1; k < size_; ++k) {
+      const int lo = part_start(n, size_, k), hi = part_start(n, size_, k + 1);
+      std::vector<int>& ptr = buffer_.ptr;
+      std::vector<int>& col = buffer_.col;
+      std::vector<double>& val = buffer_.val;
+      ptr.assign(hi - lo + 1, 0);
+      for (int i = lo; i < hi; ++i) ptr[i - lo + 1] = ptr[i - lo] + (ends_[i] - outer[i]);
+      col.resize(ptr.back());
+      val.resize(ptr.back());
+#pragma omp parallel for schedule(static)
+      for (int i = lo; i < hi; ++i) {
+        std::copy(A.innerIndexPtr() + outer[i], A.innerIndexPtr() + ends_[i], col.data() + ptr[i - lo]);
+        std::copy(A.valuePtr() + outer[i], A.valuePtr() + ends_[i], val.data() + ptr[i - lo]);
+      }
+      Header h;
+      h.command = kSolve;
+      h.n = n;
+      h.lo = lo;
+      h.hi = hi;
+      h.nnz = ptr.back();
+      h.numbering_changed = numbering_changed_ ? 1 : 0;
+      MPI_Send(&h, sizeof h, MPI_BYTE, k, kTagHeader, comm_);
+      MPI_Send(ptr.data(), hi - lo + 1, MPI_INT, k, kTagData, comm_);
+      MPI_Send(col.data(), ptr.back(), MPI_INT, k, kTagData, comm_);
+      MPI_Send(val.data(), ptr.back(), MPI_DOUBLE, k, kTagData, comm_);
+      MPI_Send(b.data() + lo, hi - lo, MPI_DOUBLE, k, kTagData, comm_);
+      MPI_Send(x.data() + lo, hi - lo, MPI_DOUBLE, k, kTagData, comm_);
+    }
+    if (numbering_changed_) rebuild_next_ = true;
+    numbering_changed_ = false;
+    LocalRows rows;
+    rows.n = n;
+    rows.lo = 0;
+    rows.hi = part_start(n, size_, 1);
+    rows.begin = outer;
+    rows.end = ends_.data();
+    rows.col = A.innerIndexPtr();
+    rows.val = A.valuePtr();
+    SolveReport r = solve_part(rows, b.data(), x.data(), size_ == 1 ? &A : nullptr, &b, t0);
+    for (int k = 1; k < size_; ++k) {
+      const int lo = part_start(n, size_, k), hi = part_start(n, size_, k + 1);
+      MPI_Recv(x.data() + lo, hi - lo, MPI_DOUBLE, k, kTagResult, comm_, MPI_STATUS_IGNORE);
+    }
+    return r;
+  }
+
+  // A worker's loop: solve the parts rank 0 sends until it says finish. Waits for the next
+  // system with a sleeping poll (naps growing from 10 us to 0.5 ms), so an idle worker
+  // leaves its core to the OpenMP threads of the other stages: a blocking receive would
+  // spin on it.
+  void serve() {
+    for (;;) {
+      int ready = 0;
+      MPI_Status status;
+      for (std::chrono::microseconds nap(10);; nap = std::min(2 * nap, std::chrono::microseconds(500))) {
+        MPI_Iprobe(0, kTagHeader, comm_, &ready, &status);
+        if (ready) break;
+        std::this_thread::sleep_for(nap);
+      }
+      Header h;
+      MPI_Recv(&h, sizeof h, MPI_BYTE, 0, kTagHeader, comm_, MPI_STATUS_IGNORE);
+      if (h.command != kSolve) return;
+      const int m = h.hi - h.lo;
+      std::vector<int>& ptr = buffer_.ptr;
+      std::vector<int>& col = buffer_.col;
+      std::vector<double>& val = buffer_.val;
+      std::vector<double>& b = buffer_.b;
+      std::vector<double>& x = buffer_.x;
+      ptr.resize(m + 1);
+      col.resize(h.nnz);
+      val.resize(h.nnz);
+      b.resize(m);
+      x.resize(m);
+      MPI_Recv(ptr.data(), m + 1, MPI_INT, 0, kTagData, comm_, MPI_STATUS_IGNORE);
+      MPI_Recv(col.data(), static_cast<int>(h.nnz), MPI_INT, 0, kTagData, comm_, MPI_STATUS_IGNORE);
+      MPI_Recv(val.data(), static_cast<int>(h.nnz), MPI_DOUBLE, 0, kTagData, comm_, MPI_STATUS_IGNORE);
+      MPI_Recv(b.data(), m, MPI_DOUBLE, 0, kTagData, comm_, MPI_STATUS_IGNORE);
+      MPI_Recv(x.data(), m, MPI_DOUBLE, 0, kTagData, comm_, MPI_STATUS_IGNORE);
+      if (h.numbering_changed) rebuild_next_ = true;
+      LocalRows rows;
+      rows.n = h.n;
+      rows.lo = h.lo;
+      rows.hi = h.hi;
+      rows.begin = ptr.data();
+      rows.end = ptr.data() + 1;
+      rows.col = col.data();
+      rows.val = val.data();
+      solve_part(rows, b.data(), x.data(), nullptr, nullptr, Clock::now());
+      MPI_Send(x.data(), m, MPI_DOUBLE, 0, kTagResult, comm_);
+    }
+  }
+
+  std::string name() const override {
+    std::string s = "hypre-boomeramg-" + to_string(o_.krylov);
+    if (size_ > 1) s += fmt::format(" on {} MPI ranks", size_);
+    return s;
+  }
+  void numbering_changed() override { numbering_changed_ = true; }
+
+ private:
+  struct Pass {
+    int iterations = 0;
+    double setup_seconds = 0.0;
+    bool broke_down = false;
+  };
+
+  void spawn_workers() {
+    char path[4096];
+    const ssize_t len = readlink("/proc/self/exe", path, sizeof path - 1);
+    if (len <= 0) throw std::runtime_error("hypre solver: cannot find this program's path to start its solver ranks");
+    path[len] = '\0';
+    char flag[] = "--isph-solver-worker";
+    char* args[] = {flag, nullptr};
+    MPI_Info info;
+    MPI_Info_create(&info);
+    MPI_Info_set(info, "bind_to", "none");  // the workers share the cores with the OpenMP threads
+    std::vector<int> errors(o_.ranks - 1, MPI_SUCCESS);
+    MPI_Comm_set_errhandler(MPI_COMM_SELF, MPI_ERRORS_RETURN);  // a failed start throws
+    const int err = MPI_Comm_spawn(path, args, o_.ranks - 1, info, 0, MPI_COMM_SELF, &inter_,
+                                   errors.data());
+    MPI_Info_free(&info);
+    if (err != MPI_SUCCESS ||
+        std::any_of(errors.begin(), errors.end(), [](int e) { return e != MPI_SUCCESS; }))
+      throw std::runtime_error(fmt::format(
+          "hypre solver: could not start {} solver rank(s) with MPI_Comm_spawn ({})",
+          o_.ranks - 1, path));
+    MPI_Intercomm_merge(inter_, 0, &comm_);
+    MPI_Comm_rank(comm_, &rank_);
+    MPI_Comm_size(comm_, &size_);
+    MPI_Bcast(&o_, sizeof o_, MPI_BYTE, 0, comm_);
+  }
+
+  // Rank 0's value of a decision, on every rank.
+  bool agree(bool value) const {
+    if (size_ == 1) return value;
+    int v = value ? 1 : 0;
+    MPI_Bcast(&v, 1, MPI_INT, 0, comm_);
+    return v != 0;
+  }
+  double agree(double value) const {
+    if (size_ > 1) MPI_Bcast(&value, 1, MPI_DOUBLE, 0, comm_);
+    return value;
+  }
+
+  // ||b - Ax|| / ||b|| of the current x_: in double from the caller's matrix on one rank (as
+  // every other solver of isph computes it), with hypre's distributed product otherwise.
+  double residual(const SparseMatrix* A, const Eigen::VectorXd* b, const double* x, int m,
+                  double b_norm) {
+    if (A) return (*b - *A * Eigen::Map<const Eigen::VectorXd>(x, m)).norm() / b_norm;
+    hypre_ParCSRMatrixMatvecOutOfPlace(-1.0, A_, x_, 1.0, b_, r_);
+    return agree(std::sqrt(hypre_ParVectorInnerProd(r_, r_)) / b_norm);
+  }
+
+  // The solve on this rank's rows (b, x local; x the warm start in, the solution out). A and
+  // b_full are the whole system on a single rank, null otherwise.
+  SolveReport solve_part(const LocalRows& rows, const double* b, double* x, const SparseMatrix* A,
+                         const Eigen::VectorXd* b_full, Clock::time_point t0) {
+    SolveReport r;
+    const int n = rows.n;
+    const int m = rows.hi - rows.lo;
+    load(rows, b, x);
+    const bool reuse = agree(o_.reuse_setup && amg_ && amg_rows_ == n && !rebuild_next_);
     if (!reuse) build_amg(n);
     r.setup_reused = reuse;
     r.setup_seconds = seconds_since(t0);
@@ -138,10 +389,10 @@ class HypreSolver final : public LinearSolver {
     // A pass that stops short of the tolerance in our own residual (hypre's BiCGSTAB and
     // GMRES check the true residual, but in their own summation order) goes on from where
     // it stopped; a reused hierarchy that fails is rebuilt once.
-    const double b_norm = b.norm();
+    const double b_norm = A ? b_full->norm() : std::sqrt(hypre_ParVectorInnerProd(b_, b_));
     bool fresh = !reuse;
-    Eigen::VectorXd x0;
-    if (reuse) x0 = x;  // the warm start, should a stale hierarchy diverge
+    std::vector<double> x0;
+    if (reuse) x0.assign(x, x + m);  // the warm start, should a stale hierarchy diverge
     bool amg_set_up = reuse;
     int passes = 0;
     int since_setup = 0;  // iterations with the hierarchy built in this solve
@@ -157,15 +408,15 @@ class HypreSolver final : public LinearSolver {
       r.solve_seconds += seconds_since(t0) - p.setup_seconds;
       r.iterations += p.iterations;
       if (fresh) since_setup += p.iterations;
-      std::copy_n(data_of(x_), n, x.data());
-      r.residual = (b - A * x).norm() / b_norm;
+      std::copy_n(data_of(x_), m, x);
+      r.residual = residual(A, b_full, x, m, b_norm);
       r.converged = std::isfinite(r.residual) && r.residual <= o_.tolerance;
       ++passes;
       if (r.converged) break;
       if (!fresh) {  // a stale hierarchy: rebuild it and go on from the current x
         if (!std::isfinite(r.residual)) {  // or from the warm start, if it diverged
-          x = x0;
-          std::copy_n(x0.data(), n, data_of(x_));
+          std::copy(x0.begin(), x0.end(), x);
+          std::copy_n(x0.data(), m, data_of(x_));
         }
         t0 = Clock::now();
         build_amg(n);
@@ -193,31 +444,22 @@ class HypreSolver final : public LinearSolver {
     return r;
   }
 
-  std::string name() const override { return "hypre-boomeramg-" + to_string(o_.krylov); }
-  void numbering_changed() override { rebuild_next_ = true; }
-
- private:
-  struct Pass {
-    int iterations = 0;
-    double setup_seconds = 0.0;
-    bool broke_down = false;
-  };
-
-  void load(const SparseMatrix& A, const Eigen::VectorXd& b, const Eigen::VectorXd& x) {
-    const int n = static_cast<int>(A.rows());
+  void load(const LocalRows& rows, const double* b, const double* x) {
+    const int m = rows.hi - rows.lo;
     if (A_) hypre_ParCSRMatrixDestroy(A_);
-    A_ = to_parcsr(A);
-    if (rows_ != n) {
-      if (b_) hypre_ParVectorDestroy(b_);
-      if (x_) hypre_ParVectorDestroy(x_);
-      b_ = make_vector(n);
-      x_ = make_vector(n);
-      rows_ = n;
+    A_ = to_parcsr(comm_, rows);
+    if (rows_ != rows.n || lo_ != rows.lo || hi_ != rows.hi) {
+      for (hypre_ParVector** v : {&b_, &x_, &r_}) {
+        if (*v) hypre_ParVectorDestroy(*v);
+        *v = make_vector(comm_, rows.n, rows.lo, rows.hi);
+      }
+      rows_ = rows.n;
+      lo_ = rows.lo;
+      hi_ = rows.hi;
     }
-    std::copy_n(b.data(), n, data_of(b_));
-    std::copy_n(x.data(), n, data_of(x_));
+    std::copy_n(b, m, data_of(b_));
+    std::copy_n(x, m, data_of(x_));
   }
-
   void build_amg(int n) {
     destroy_amg();
     amg_rows_ = n;
@@ -255,7 +497,7 @@ class HypreSolver final : public LinearSolver {
     HYPRE_Int err = 0;
     auto t0 = Clock::now();
     if (o_.krylov == Krylov::gmres) {
-      HYPRE_ParCSRGMRESCreate(MPI_COMM_SELF, &k);
+      HYPRE_ParCSRGMRESCreate(comm_, &k);
       HYPRE_ParCSRGMRESSetKDim(k, o_.gmres_restart);
       HYPRE_ParCSRGMRESSetTol(k, o_.tolerance);
       HYPRE_ParCSRGMRESSetMaxIter(k, iters);
@@ -266,7 +508,7 @@ class HypreSolver final : public LinearSolver {
       HYPRE_ParCSRGMRESGetNumIterations(k, &p.iterations);
       HYPRE_ParCSRGMRESDestroy(k);
     } else {
-      HYPRE_ParCSRBiCGSTABCreate(MPI_COMM_SELF, &k);
+      HYPRE_ParCSRBiCGSTABCreate(comm_, &k);
       HYPRE_ParCSRBiCGSTABSetTol(k, o_.tolerance);
       HYPRE_ParCSRBiCGSTABSetMaxIter(k, iters);
       HYPRE_ParCSRBiCGSTABSetPrecond(k, solve_fn, setup_fn, amg_);
@@ -278,7 +520,7 @@ class HypreSolver final : public LinearSolver {
     }
     // Not converging is judged from the residual; any other error (a breakdown) ends the
     // solve with whatever x it reached.
-    p.broke_down = (err & ~HYPRE_ERROR_CONV) != 0;
+    p.broke_down = agree((err & ~HYPRE_ERROR_CONV) != 0);
     HYPRE_ClearAllErrors();
     return p;
   }
@@ -290,23 +532,34 @@ class HypreSolver final : public LinearSolver {
   }
   void destroy_system() {
     if (A_) hypre_ParCSRMatrixDestroy(A_);
-    if (b_) hypre_ParVectorDestroy(b_);
-    if (x_) hypre_ParVectorDestroy(x_);
+    for (hypre_ParVector* v : {b_, x_, r_})
+      if (v) hypre_ParVectorDestroy(v);
     A_ = nullptr;
-    b_ = x_ = nullptr;
+    b_ = x_ = r_ = nullptr;
     rows_ = -1;
   }
 
   HypreOptions o_;
+  MPI_Comm comm_ = MPI_COMM_SELF;
+  MPI_Comm inter_ = MPI_COMM_NULL;  // to the workers, on rank 0
+  int rank_ = 0;
+  int size_ = 1;
   hypre_ParCSRMatrix* A_ = nullptr;
   hypre_ParVector* b_ = nullptr;
   hypre_ParVector* x_ = nullptr;
-  int rows_ = -1;
+  hypre_ParVector* r_ = nullptr;
+  int rows_ = -1, lo_ = -1, hi_ = -1;
+  std::vector<int> ends_;  // row ends of the caller's matrix (it may be uncompressed)
+  struct {
+    std::vector<int> ptr, col;
+    std::vector<double> val, b, x;
+  } buffer_;  // rows on their way to (rank 0) or from (a worker) the other rank
   HYPRE_Solver amg_ = nullptr;
   int amg_rows_ = -1;
   int reference_iterations_ = 1;
   int excess_iterations_ = 0;  // iterations beyond the fresh count since the last setup
   bool rebuild_next_ = false;
+  bool numbering_changed_ = false;
 };
 
 }  // namespace
@@ -318,6 +571,9 @@ void ensure_hypre_initialised() {
     MPI_Initialized(&initialised);
     if (!initialised) {
       // Singleton initialisation: works without mpirun. Only the calling thread uses MPI.
+      // Solver ranks may outnumber the cores, and a worker that is just finishing must not
+      // block the start of the next solver's (MPI_Comm_spawn counts slots).
+      setenv("OMPI_MCA_rmaps_base_oversubscribe", "1", 0);
       int provided = 0;
       if (MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided) != MPI_SUCCESS)
         throw std::runtime_error("hypre solver: MPI_Init failed");
@@ -330,7 +586,38 @@ void ensure_hypre_initialised() {
 }
 
 std::unique_ptr<LinearSolver> make_hypre_solver(const HypreOptions& options) {
+  if (options.ranks < 1) throw std::runtime_error("hypre solver: ranks must be at least 1");
   return std::make_unique<HypreSolver>(options);
+}
+
+bool is_solver_worker(int argc, char** argv) {
+  return argc >= 2 && std::string_view(argv[1]) == "--isph-solver-worker";
+}
+
+int run_solver_worker() {
+  int provided = 0;
+  if (MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided) != MPI_SUCCESS) return 1;
+  MPI_Comm parent = MPI_COMM_NULL;
+  MPI_Comm_get_parent(&parent);
+  if (parent == MPI_COMM_NULL) {
+    fmt::print(stderr, "--isph-solver-worker: not started by an isph solver\n");
+    MPI_Finalize();
+    return 2;
+  }
+  HYPRE_Init();
+  MPI_Comm comm = MPI_COMM_NULL;
+  MPI_Intercomm_merge(parent, 1, &comm);
+  HypreOptions o;
+  MPI_Bcast(&o, sizeof o, MPI_BYTE, 0, comm);
+  {
+    HypreSolver solver(o, comm);
+    solver.serve();
+  }
+  MPI_Comm_free(&comm);
+  MPI_Comm_disconnect(&parent);
+  HYPRE_Finalize();
+  MPI_Finalize();
+  return 0;
 }
 
 }  // namespace isph

@@ -1,7 +1,9 @@
 #pragma once
 // The PPE solved with hypre: BoomerAMG preconditioning a Krylov method that does not need a
-// symmetric matrix (BiCGSTAB or GMRES), on one MPI rank (MPI_COMM_SELF).
+// symmetric matrix (BiCGSTAB or GMRES), on one MPI rank (MPI_COMM_SELF) or, with
+// HypreOptions::ranks > 1, on worker processes this program starts for it.
 #include <memory>
+#include <type_traits>
 
 #include "isph/cases/case.hpp"
 #include "isph/ppe/linear_solver.hpp"
@@ -44,7 +46,19 @@ struct HypreOptions {
   int small_rows = 200000;
   double small_strong_threshold = 0.5;
   int small_aggressive_levels = 1;
+  // MPI ranks of the solve: 1 solves in this process; more spawns ranks - 1 workers (this
+  // program started again with --isph-solver-worker, see run_solver_worker) that each
+  // take a share of the rows. Debian's hypre has no OpenMP, so this is how the solve uses
+  // more than one core.
+  int ranks = 1;
 };
+static_assert(std::is_trivially_copyable_v<HypreOptions>, "sent to the solver ranks as bytes");
+
+// Every program that may create a hypre solver with ranks > 1 starts main() with
+//   if (isph::is_solver_worker(argc, argv)) return isph::run_solver_worker();
+// so that the processes it spawns serve the solve instead of running the program.
+bool is_solver_worker(int argc, char** argv);
+int run_solver_worker();
 
 // Throws std::runtime_error when hypre cannot be initialised.
 std::unique_ptr<LinearSolver> make_hypre_solver(const HypreOptions& options);

@@ -70,6 +70,7 @@ HypreOptions hypre_options(const PpeParams& params) {
   o.tolerance = params.tolerance;
   o.max_iterations = params.max_iterations;
   o.reuse_setup = params.amg_reuse;
+  o.ranks = params.solver_ranks;
   return o;
 }
 
@@ -78,8 +79,12 @@ HypreOptions hypre_options(const PpeParams& params) {
 // A 5 % hysteresis keeps a system whose size hovers at the crossover on one solver.
 class AutoSolver final : public LinearSolver {
  public:
+  // With solver ranks to start, hypre is made at once: the workers' start-up (about a
+  // second) belongs to the set-up of the run, not to its first large step.
   explicit AutoSolver(const PpeParams& params)
-      : params_(params), eigen_(make_eigen_solver(params)) {}
+      : params_(params), eigen_(make_eigen_solver(params)) {
+    if (params.solver_ranks > 1) hypre_ = make_hypre_solver(hypre_options(params));
+  }
 
   SolveReport solve(const SparseMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x) override {
     const double n = static_cast<double>(A.rows());
@@ -94,8 +99,9 @@ class AutoSolver final : public LinearSolver {
     if (hypre_) hypre_->numbering_changed();
   }
   std::string name() const override {
-    return fmt::format("auto ({} below {} unknowns, else hypre-boomeramg-{})", eigen_->name(),
-                       params_.auto_crossover, to_string(params_.krylov));
+    return fmt::format("auto ({} below {} unknowns, else {})", eigen_->name(),
+                       params_.auto_crossover,
+                       hypre_ ? hypre_->name() : "hypre-boomeramg-" + to_string(params_.krylov));
   }
 
  private:
