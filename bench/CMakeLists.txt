@@ -4,3 +4,7 @@ target_link_libraries(isph_bench PRIVATE isph_core benchmark::benchmark)
 # The "hypre alone" benchmark calls hypre directly.
 target_include_directories(isph_bench SYSTEM PRIVATE ${HYPRE_INCLUDE_DIR})
 target_link_libraries(isph_bench PRIVATE ${HYPRE_LIBRARY} MPI::MPI_CXX)
+# hypre on its own Laplacian, for what more MPI ranks buy on a machine (run under mpirun).
+add_executable(hypre_laplacian hypre_laplacian.cpp)
+target_include_directories(hypre_laplacian SYSTEM PRIVATE ${HYPRE_INCLUDE_DIR})
+target_link_libraries(hypre_laplacian PRIVATE ${HYPRE_LIBRARY} MPI::MPI_CXX)
