@@ -183,7 +183,7 @@ TEST_F(AllSolvers, AutoForcedEachWayIsThatSolver) {
 
 TEST_F(AllSolvers, WarmStartFromTheSolutionTakesNoMoreIterations) {
   // From the converged x the initial residual already meets the tolerance: measured 0
-  // iterations for all six configurations (from zero: 46 eigen jacobi, 2 eigen ilut,
+  // iterations for every configuration (from zero: 46 eigen jacobi, 2 eigen ilut,
   // 5 hypre bicgstab, 9 hypre gmres). "Near zero" is allowed as at most 1 iteration.
   for (const Run& r : runs_) {
     SCOPED_TRACE(r.label);
@@ -306,12 +306,20 @@ TEST(SolverKeys, ShortRunWithHypre) {
       << json.substr(0, 600);
 }
 
-TEST(SolverKeys, SolverRanksOutOfRangeIsAnError) {
+TEST(SolverKeys, BadSolverRanksAreAnError) {
   TempDir tmp;
   const CommandResult r =
       run_isph({"check", hydrostatic_case().string(), "--set", "ppe.solver_ranks=0"}, tmp.path());
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("ppe.solver_ranks"), std::string::npos) << r.err;
+  // Ranks with the Eigen solver (this case's) would be ignored: an error, not a silent no-op.
+  const CommandResult eigen = run_isph(
+      {"check", hydrostatic_case().string(), "--set", "ppe.solver=eigen", "--set",
+       "ppe.solver_ranks=2"},
+      tmp.path());
+  EXPECT_EQ(eigen.exit_code, 2) << eigen.err;
+  EXPECT_NE(eigen.err.find("ppe.solver_ranks"), std::string::npos) << eigen.err;
+  EXPECT_NE(eigen.err.find("hypre"), std::string::npos) << eigen.err;
 }
 
 // The solve on two MPI ranks (a worker process spawned by the run) against the same run on
@@ -322,7 +330,8 @@ TEST(SolverKeys, SolverRanksOutOfRangeIsAnError) {
 TEST(SolverKeys, TwoSolverRanksGiveTheOneRankRun) {
   TempDir tmp;
   const fs::path file = fs::path(ISPH_SOURCE_DIR) / "cases" / "dambreak_lee2011.toml";
-  std::vector<std::vector<double>> probe(2);
+  // (time, P) of each run; the adaptive time step may give the runs different step times.
+  std::vector<std::vector<std::pair<double, double>>> probe(2);
   for (int ranks : {1, 2}) {
     const fs::path out = tmp / ("out" + std::to_string(ranks));
     const CommandResult r = run_isph(
@@ -341,16 +350,26 @@ TEST(SolverKeys, TwoSolverRanksGiveTheOneRankRun) {
     std::getline(csv, line);  // header
     while (std::getline(csv, line)) {
       const auto comma = line.find(',');
-      probe[ranks - 1].push_back(std::stod(line.substr(comma + 1)));
+      probe[ranks - 1].emplace_back(std::stod(line.substr(0, comma)),
+                                    std::stod(line.substr(comma + 1)));
     }
   }
-  ASSERT_EQ(probe[0].size(), probe[1].size());
-  ASSERT_GT(probe[0].size(), 5u);
+  ASSERT_GT(probe[0].size(), 100u);
+  ASSERT_GT(probe[1].size(), 100u);
+  // Run 2 interpolated linearly to the times of run 1.
   double scale = 0.0, diff = 0.0;
-  for (std::size_t i = 0; i < probe[0].size(); ++i) {
-    scale = std::max(scale, std::abs(probe[0][i]));
-    diff = std::max(diff, std::abs(probe[0][i] - probe[1][i]));
+  std::size_t j = 0, compared = 0;
+  for (const auto& [t, p] : probe[0]) {
+    while (j + 1 < probe[1].size() && probe[1][j + 1].first < t) ++j;
+    if (j + 1 >= probe[1].size() || probe[1][j].first > t) continue;
+    const auto [t0, p0] = probe[1][j];
+    const auto [t1, p1] = probe[1][j + 1];
+    const double q = t1 > t0 ? p0 + (p1 - p0) * (t - t0) / (t1 - t0) : p0;
+    scale = std::max(scale, std::abs(p));
+    diff = std::max(diff, std::abs(p - q));
+    ++compared;
   }
+  EXPECT_GT(compared, probe[0].size() - 3);
   EXPECT_GT(scale, 1e4);
   EXPECT_LT(diff, 2e-4 * scale);
 }

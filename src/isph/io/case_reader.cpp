@@ -365,6 +365,10 @@ Case read_case(const std::string& path, const std::vector<std::string>& override
       const long ranks = t.integer("solver_ranks", c.ppe.solver_ranks);
       if (ranks < 1 || ranks > 256)
         fail(ctx, "ppe.solver_ranks", t.node("solver_ranks"), "must lie in [1, 256]");
+      if (ranks > 1 && c.ppe.solver == PpeSolver::eigen)
+        fail(ctx, "ppe.solver_ranks", t.node("solver_ranks"),
+             "more than one rank needs solver = \"hypre\" or \"auto\" (Eigen solves in this "
+             "process, with OpenMP threads)");
       c.ppe.solver_ranks = static_cast<int>(ranks);
     }
     c.ppe.tolerance = t.in_range("tolerance", 1e-14, 1e-1, 1e-8);

@@ -64,6 +64,7 @@ std::string run_json(const Simulation& sim, const RunSummary& s, double output_s
 RunSummary run_case(const Case& c, const std::filesystem::path& out, const RunOptions& options) {
   const auto t0 = Clock::now();
   Simulation sim(c);  // may throw GeometryError before anything is written
+  sim.start_solver();
   RunWriter writer(out, sim);
   RunSummary summary;
   double output_seconds = 0.0;

@@ -179,11 +179,9 @@ int part_start(int n, int size, int rank) {
 // so the ranks cannot disagree through round-off.
 class HypreSolver final : public LinearSolver {
  public:
-  // The solving process: alone (options.ranks == 1) or with options.ranks - 1 workers.
-  explicit HypreSolver(const HypreOptions& o) : o_(o) {
-    ensure_hypre_initialised();
-    if (o_.ranks > 1) spawn_workers();
-  }
+  // The solving process: alone (options.ranks == 1) or, from start(), with options.ranks - 1
+  // workers.
+  explicit HypreSolver(const HypreOptions& o) : o_(o) { ensure_hypre_initialised(); }
   // A worker, on the communicator its parent merged.
   HypreSolver(const HypreOptions& o, MPI_Comm comm) : o_(o), comm_(comm) {
     MPI_Comm_rank(comm_, &rank_);
@@ -204,6 +202,7 @@ class HypreSolver final : public LinearSolver {
   HypreSolver& operator=(const HypreSolver&) = delete;
 
   SolveReport solve(const SparseMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x) override {
+    start();
     const int n = static_cast<int>(A.rows());
     if (b.squaredNorm() == 0.0) {
       x.setZero();
@@ -217,36 +216,40 @@ class HypreSolver final : public LinearSolver {
     const int* row_nnz = A.innerNonZeroPtr();  // null when compressed
     ends_.resize(n);
     for (int i = 0; i < n; ++i) ends_[i] = row_nnz ? outer[i] + row_nnz[i] : outer[i + 1];
-    // The workers' rows, packed and sent before this rank loads its own. The buffers are kept
-    // from step to step: fresh ones cost page faults that, at 1e6 rows, took longer than the
-    // transfer.
+    // The workers' rows, all packed (so that nothing can fail half-way through the sends)
+    // and sent before this rank loads its own. The buffers are kept from step to step: fresh
+    // ones cost page faults that, at 1e6 rows, took longer than the transfer.
+    outbox_.resize(size_);
     for (int k = 1; k < size_; ++k) {
       const int lo = part_start(n, size_, k), hi = part_start(n, size_, k + 1);
-      std::vector<int>& ptr = buffer_.ptr;
-      std::vector<int>& col = buffer_.col;
-      std::vector<double>& val = buffer_.val;
-      ptr.assign(hi - lo + 1, 0);
-      for (int i = lo; i < hi; ++i) ptr[i - lo + 1] = ptr[i - lo] + (ends_[i] - outer[i]);
-      col.resize(ptr.back());
-      val.resize(ptr.back());
+      Buffer& out = outbox_[k];
+      out.ptr.assign(hi - lo + 1, 0);
+      for (int i = lo; i < hi; ++i) out.ptr[i - lo + 1] = out.ptr[i - lo] + (ends_[i] - outer[i]);
+      out.col.resize(out.ptr.back());
+      out.val.resize(out.ptr.back());
 #pragma omp parallel for schedule(static)
       for (int i = lo; i < hi; ++i) {
-        std::copy(A.innerIndexPtr() + outer[i], A.innerIndexPtr() + ends_[i], col.data() + ptr[i - lo]);
-        std::copy(A.valuePtr() + outer[i], A.valuePtr() + ends_[i], val.data() + ptr[i - lo]);
+        std::copy(A.innerIndexPtr() + outer[i], A.innerIndexPtr() + ends_[i],
+                  out.col.data() + out.ptr[i - lo]);
+        std::copy(A.valuePtr() + outer[i], A.valuePtr() + ends_[i], out.val.data() + out.ptr[i - lo]);
       }
+    }
+    for (int k = 1; k < size_; ++k) {
+      const Buffer& out = outbox_[k];
       Header h;
       h.command = kSolve;
       h.n = n;
-      h.lo = lo;
-      h.hi = hi;
-      h.nnz = ptr.back();
+      h.lo = part_start(n, size_, k);
+      h.hi = part_start(n, size_, k + 1);
+      h.nnz = out.ptr.back();
       h.numbering_changed = numbering_changed_ ? 1 : 0;
+      const int m = h.hi - h.lo;
       MPI_Send(&h, sizeof h, MPI_BYTE, k, kTagHeader, comm_);
-      MPI_Send(ptr.data(), hi - lo + 1, MPI_INT, k, kTagData, comm_);
-      MPI_Send(col.data(), ptr.back(), MPI_INT, k, kTagData, comm_);
-      MPI_Send(val.data(), ptr.back(), MPI_DOUBLE, k, kTagData, comm_);
-      MPI_Send(b.data() + lo, hi - lo, MPI_DOUBLE, k, kTagData, comm_);
-      MPI_Send(x.data() + lo, hi - lo, MPI_DOUBLE, k, kTagData, comm_);
+      MPI_Send(out.ptr.data(), m + 1, MPI_INT, k, kTagData, comm_);
+      MPI_Send(out.col.data(), out.ptr.back(), MPI_INT, k, kTagData, comm_);
+      MPI_Send(out.val.data(), out.ptr.back(), MPI_DOUBLE, k, kTagData, comm_);
+      MPI_Send(b.data() + h.lo, m, MPI_DOUBLE, k, kTagData, comm_);
+      MPI_Send(x.data() + h.lo, m, MPI_DOUBLE, k, kTagData, comm_);
     }
     if (numbering_changed_) rebuild_next_ = true;
     numbering_changed_ = false;
@@ -283,11 +286,11 @@ class HypreSolver final : public LinearSolver {
       MPI_Recv(&h, sizeof h, MPI_BYTE, 0, kTagHeader, comm_, MPI_STATUS_IGNORE);
       if (h.command != kSolve) return;
       const int m = h.hi - h.lo;
-      std::vector<int>& ptr = buffer_.ptr;
-      std::vector<int>& col = buffer_.col;
-      std::vector<double>& val = buffer_.val;
-      std::vector<double>& b = buffer_.b;
-      std::vector<double>& x = buffer_.x;
+      std::vector<int>& ptr = inbox_.ptr;
+      std::vector<int>& col = inbox_.col;
+      std::vector<double>& val = inbox_.val;
+      std::vector<double>& b = inbox_.b;
+      std::vector<double>& x = inbox_.x;
       ptr.resize(m + 1);
       col.resize(h.nnz);
       val.resize(h.nnz);
@@ -312,12 +315,11 @@ class HypreSolver final : public LinearSolver {
     }
   }
 
-  std::string name() const override {
-    std::string s = "hypre-boomeramg-" + to_string(o_.krylov);
-    if (size_ > 1) s += fmt::format(" on {} MPI ranks", size_);
-    return s;
-  }
+  std::string name() const override { return hypre_solver_name(o_); }
   void numbering_changed() override { numbering_changed_ = true; }
+  void start() override {
+    if (rank_ == 0 && o_.ranks > 1 && size_ == 1) spawn_workers();
+  }
 
  private:
   struct Pass {
@@ -341,12 +343,15 @@ class HypreSolver final : public LinearSolver {
     const int err = MPI_Comm_spawn(path, args, o_.ranks - 1, info, 0, MPI_COMM_SELF, &inter_,
                                    errors.data());
     MPI_Info_free(&info);
+    MPI_Comm_set_errhandler(MPI_COMM_SELF, MPI_ERRORS_ARE_FATAL);
     if (err != MPI_SUCCESS ||
         std::any_of(errors.begin(), errors.end(), [](int e) { return e != MPI_SUCCESS; }))
       throw std::runtime_error(fmt::format(
           "hypre solver: could not start {} solver rank(s) with MPI_Comm_spawn ({})",
           o_.ranks - 1, path));
+    MPI_Comm_set_errhandler(inter_, MPI_ERRORS_ARE_FATAL);
     MPI_Intercomm_merge(inter_, 0, &comm_);
+    MPI_Comm_set_errhandler(comm_, MPI_ERRORS_ARE_FATAL);
     MPI_Comm_rank(comm_, &rank_);
     MPI_Comm_size(comm_, &size_);
     MPI_Bcast(&o_, sizeof o_, MPI_BYTE, 0, comm_);
@@ -399,6 +404,7 @@ class HypreSolver final : public LinearSolver {
     for (;;) {
       t0 = Clock::now();
       int left = o_.max_iterations - r.iterations;
+      if (left <= 0) break;  // not converged within max_iterations
       // A reused hierarchy gets the iterations a fresh one would be allowed before it is
       // judged stale: a shifted row numbering can otherwise cost 5-10x the iterations.
       if (!fresh)
@@ -421,6 +427,7 @@ class HypreSolver final : public LinearSolver {
         t0 = Clock::now();
         build_amg(n);
         r.setup_seconds += seconds_since(t0);
+        r.setup_reused = false;
         fresh = true;
         amg_set_up = false;
         continue;
@@ -550,10 +557,12 @@ class HypreSolver final : public LinearSolver {
   hypre_ParVector* r_ = nullptr;
   int rows_ = -1, lo_ = -1, hi_ = -1;
   std::vector<int> ends_;  // row ends of the caller's matrix (it may be uncompressed)
-  struct {
+  struct Buffer {
     std::vector<int> ptr, col;
     std::vector<double> val, b, x;
-  } buffer_;  // rows on their way to (rank 0) or from (a worker) the other rank
+  };
+  std::vector<Buffer> outbox_;  // rank 0: each worker's rows on their way to it
+  Buffer inbox_;                // a worker: its rows from rank 0
   HYPRE_Solver amg_ = nullptr;
   int amg_rows_ = -1;
   int reference_iterations_ = 1;
@@ -590,6 +599,12 @@ std::unique_ptr<LinearSolver> make_hypre_solver(const HypreOptions& options) {
   return std::make_unique<HypreSolver>(options);
 }
 
+std::string hypre_solver_name(const HypreOptions& options) {
+  std::string s = "hypre-boomeramg-" + to_string(options.krylov);
+  if (options.ranks > 1) s += fmt::format(" on {} MPI ranks", options.ranks);
+  return s;
+}
+
 bool is_solver_worker(int argc, char** argv) {
   return argc >= 2 && std::string_view(argv[1]) == "--isph-solver-worker";
 }
@@ -609,9 +624,13 @@ int run_solver_worker() {
   MPI_Intercomm_merge(parent, 1, &comm);
   HypreOptions o;
   MPI_Bcast(&o, sizeof o, MPI_BYTE, 0, comm);
-  {
+  try {
     HypreSolver solver(o, comm);
     solver.serve();
+  } catch (const std::exception& e) {
+    // The other ranks wait in the solve: MPI ends the whole run, which then at least says why.
+    fmt::print(stderr, "isph: solver rank failed: {}\n", e.what());
+    MPI_Abort(comm, 3);
   }
   MPI_Comm_free(&comm);
   MPI_Comm_disconnect(&parent);

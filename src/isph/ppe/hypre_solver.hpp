@@ -3,6 +3,7 @@
 // symmetric matrix (BiCGSTAB or GMRES), on one MPI rank (MPI_COMM_SELF) or, with
 // HypreOptions::ranks > 1, on worker processes this program starts for it.
 #include <memory>
+#include <string>
 #include <type_traits>
 
 #include "isph/cases/case.hpp"
@@ -60,7 +61,11 @@ static_assert(std::is_trivially_copyable_v<HypreOptions>, "sent to the solver ra
 bool is_solver_worker(int argc, char** argv);
 int run_solver_worker();
 
-// Throws std::runtime_error when hypre cannot be initialised.
+// Throws std::runtime_error when hypre cannot be initialised. With options.ranks > 1 the
+// workers start with the solver's start() or its first solve, not here.
 std::unique_ptr<LinearSolver> make_hypre_solver(const HypreOptions& options);
+
+// "hypre-boomeramg-bicgstab", with " on N MPI ranks" when options.ranks > 1.
+std::string hypre_solver_name(const HypreOptions& options);
 
 }  // namespace isph

@@ -79,12 +79,8 @@ HypreOptions hypre_options(const PpeParams& params) {
 // A 5 % hysteresis keeps a system whose size hovers at the crossover on one solver.
 class AutoSolver final : public LinearSolver {
  public:
-  // With solver ranks to start, hypre is made at once: the workers' start-up (about a
-  // second) belongs to the set-up of the run, not to its first large step.
   explicit AutoSolver(const PpeParams& params)
-      : params_(params), eigen_(make_eigen_solver(params)) {
-    if (params.solver_ranks > 1) hypre_ = make_hypre_solver(hypre_options(params));
-  }
+      : params_(params), eigen_(make_eigen_solver(params)) {}
 
   SolveReport solve(const SparseMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x) override {
     const double n = static_cast<double>(A.rows());
@@ -98,10 +94,16 @@ class AutoSolver final : public LinearSolver {
   void numbering_changed() override {
     if (hypre_) hypre_->numbering_changed();
   }
+  // Solver ranks are started with the run, whatever size its systems have: that is what
+  // asking for them means.
+  void start() override {
+    if (params_.solver_ranks <= 1) return;
+    if (!hypre_) hypre_ = make_hypre_solver(hypre_options(params_));
+    hypre_->start();
+  }
   std::string name() const override {
     return fmt::format("auto ({} below {} unknowns, else {})", eigen_->name(),
-                       params_.auto_crossover,
-                       hypre_ ? hypre_->name() : "hypre-boomeramg-" + to_string(params_.krylov));
+                       params_.auto_crossover, hypre_solver_name(hypre_options(params_)));
   }
 
  private:

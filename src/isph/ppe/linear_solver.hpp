@@ -27,6 +27,9 @@ class LinearSolver {
   // The rows of the next system belong to other particles than those of the last one: a
   // preconditioner kept from an earlier step no longer fits.
   virtual void numbering_changed() {}
+  // Starts what the solver needs beyond this process (hypre's solver ranks) ahead of the
+  // first solve, so that a run does not count it in a step. Otherwise the first solve does.
+  virtual void start() {}
 };
 
 // ppe.solver: "eigen" (BiCGSTAB with ppe.preconditioner), "hypre" (BoomerAMG + ppe.krylov) or

@@ -58,6 +58,9 @@ class Simulation {
   // Advances one time step. Throws SimulationError and leaves the state as it was before
   // the step when the step fails.
   void step();
+  // Starts the PPE solver's helper processes (ppe.solver_ranks > 1) before the first step,
+  // so that their start-up is not counted in it. A run calls it; a check does not.
+  void start_solver() { solver_->start(); }
 
   const Case& config() const { return case_; }
   const Particles& particles() const { return p_; }
