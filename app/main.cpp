@@ -255,7 +255,12 @@ int study(const std::string& file, const std::string& out, const std::vector<std
   std::error_code ec;
   fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (ec) exe = "/proc/self/exe";
-  if (jobs < 1) jobs = std::max(1u, std::thread::hardware_concurrency());
+  // Each variant with solver ranks is that many processes, whose collectives spin while they
+  // wait: more processes than cores made a study 8x slower (measured), so the default leaves
+  // one core per process.
+  if (jobs < 1)
+    jobs = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) /
+                           std::max(1, c.ppe.solver_ranks));
   std::fprintf(stderr, "isph study: %s, %zu variants, %d at a time, output in %s\n", c.name.c_str(),
                variants.size(), jobs, out.c_str());
 
@@ -371,7 +376,8 @@ int main(int argc, char** argv) {
   study_cmd->add_option("--out", out_dir, "Output folder")->required();
   study_cmd->add_option("--set", sets, "Override a case key for every variant (repeatable)");
   study_cmd->add_option("--theta", thetas, "Extra mixed variants at these theta, e.g. 0.01,0.03,0.1");
-  study_cmd->add_option("--jobs", jobs, "Variants run at a time (default: number of cores)");
+  study_cmd->add_option("--jobs", jobs,
+                        "Variants run at a time (default: number of cores / ppe.solver_ranks)");
   study_cmd->add_flag("--no-snapshots", no_snapshots, "Write no VTU particle snapshots");
   study_cmd->add_flag("--no-report", no_report, "Do not run tools/study_report.py");
 
