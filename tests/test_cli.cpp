@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <regex>
+#include <thread>
 #include <toml++/toml.h>
 #include <vector>
 
@@ -348,6 +349,38 @@ TEST(CheckOutput, ReadsBackAsTheSameCase) {
   a << checked_case(first);
   b << checked_case(again);
   EXPECT_EQ(a.str(), b.str());
+}
+
+}  // namespace
+
+namespace {
+
+// `isph study`: the three source terms as separate runs, a study.json that lists them, and
+// by default as many variants at a time as the cores hold solver ranks.
+TEST(Study, RunsTheThreeSourceTermsAndRecordsThem) {
+  TempDir tmp;
+  const fs::path file = fs::path(ISPH_SOURCE_DIR) / "cases" / "dambreak_lee2011.toml";
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  for (int ranks : {1, 2}) {
+    SCOPED_TRACE("solver_ranks = " + std::to_string(ranks));
+    const fs::path out = tmp / ("study" + std::to_string(ranks));
+    const CommandResult r = run_isph(
+        {"study", file.string(), "--out", out.string(), "--no-snapshots", "--no-report", "--set",
+         "particles.spacing=0.04", "--set", "time.max_steps=3", "--set", "ppe.solver=hypre",
+         "--set", "ppe.solver_ranks=" + std::to_string(ranks)},
+        tmp.path());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::string study = read_text(out / "study.json");
+    const int jobs = std::max(1, cores / ranks);
+    EXPECT_TRUE(std::regex_search(
+        study, std::regex("\"jobs\"\\s*:\\s*" + std::to_string(jobs) + "\\b")))
+        << study.substr(0, 400);
+    for (const std::string variant : {"density", "divergence", "mixed"}) {
+      const std::string run = read_text(out / variant / "run.json");
+      EXPECT_TRUE(std::regex_search(run, std::regex(R"("status"\s*:\s*"completed")"))) << variant;
+      EXPECT_TRUE(std::regex_search(run, std::regex(R"("steps"\s*:\s*3\b)"))) << variant;
+    }
+  }
 }
 
 }  // namespace
