@@ -72,6 +72,13 @@ class TableReader {
     if (auto v = n->value_exact<int64_t>()) return static_cast<long>(*v);
     fail(ctx_, path(key), n, "must be an integer");
   }
+  int integer_in_range(const std::string& key, long lo, long hi, long fallback) {
+    const long v = integer(key, fallback);
+    if (v < lo || v > hi)
+      fail(ctx_, path(key), table_ ? table_->get(key) : nullptr,
+           fmt::format("must lie in [{}, {}], got {}", lo, hi, v));
+    return static_cast<int>(v);
+  }
   bool boolean(const std::string& key, bool fallback) {
     const toml::node* n = node(key);
     if (!n) return fallback;
@@ -354,23 +361,14 @@ Case read_case(const std::string& path, const std::vector<std::string>& override
         Preconditioner::jacobi);
     c.ppe.krylov = t.choice<Krylov>(
         "krylov", {{"bicgstab", Krylov::bicgstab}, {"gmres", Krylov::gmres}}, c.ppe.krylov);
-    {
-      const long crossover = t.integer("auto_crossover", c.ppe.auto_crossover);
-      if (crossover < 0 || crossover > 2000000000L)
-        fail(ctx, "ppe.auto_crossover", t.node("auto_crossover"), "must lie in [0, 2e9]");
-      c.ppe.auto_crossover = static_cast<int>(crossover);
-    }
+    c.ppe.auto_crossover =
+        t.integer_in_range("auto_crossover", 0, 2000000000L, c.ppe.auto_crossover);
     c.ppe.amg_reuse = t.boolean("amg_reuse", c.ppe.amg_reuse);
-    {
-      const long ranks = t.integer("solver_ranks", c.ppe.solver_ranks);
-      if (ranks < 1 || ranks > 256)
-        fail(ctx, "ppe.solver_ranks", t.node("solver_ranks"), "must lie in [1, 256]");
-      if (ranks > 1 && c.ppe.solver == PpeSolver::eigen)
-        fail(ctx, "ppe.solver_ranks", t.node("solver_ranks"),
-             "more than one rank needs solver = \"hypre\" or \"auto\" (Eigen solves in this "
-             "process, with OpenMP threads)");
-      c.ppe.solver_ranks = static_cast<int>(ranks);
-    }
+    c.ppe.solver_ranks = t.integer_in_range("solver_ranks", 1, 256, c.ppe.solver_ranks);
+    if (c.ppe.solver_ranks > 1 && c.ppe.solver == PpeSolver::eigen)
+      fail(ctx, "ppe.solver_ranks", t.node("solver_ranks"),
+           "more than one rank needs solver = \"hypre\" or \"auto\" (Eigen solves in this "
+           "process, with OpenMP threads)");
     c.ppe.tolerance = t.in_range("tolerance", 1e-14, 1e-1, 1e-8);
     c.ppe.max_iterations = static_cast<int>(t.integer("max_iterations", 2000));
     if (c.ppe.max_iterations < 1)

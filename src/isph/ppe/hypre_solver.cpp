@@ -66,44 +66,11 @@ struct LocalRows {
 // block, numbered by their place in the sorted list of such columns.
 hypre_ParCSRMatrix* to_parcsr(MPI_Comm comm, const LocalRows& R) {
   const int m = R.hi - R.lo;
+  // Row offsets of both blocks (a sequential pass that also collects the off-process
+  // columns), then the rows in parallel. The diagonal block holds each row's diagonal, an
+  // explicit zero where the row has none (never the case for the PPE).
+  std::vector<int> di(m + 1, 0), oi(m + 1, 0);
   std::vector<int> offd_cols;
-  int nnz_diag = 0;
-  for (int i = 0; i < m; ++i) {
-    bool has_diagonal = false;
-    for (int k = R.begin[i]; k < R.end[i]; ++k) {
-      const int j = R.col[k];
-      if (j >= R.lo && j < R.hi) {
-        ++nnz_diag;
-        has_diagonal |= j == R.lo + i;
-      } else {
-        offd_cols.push_back(j);
-      }
-    }
-    if (!has_diagonal) ++nnz_diag;  // an explicit zero diagonal (never the case for the PPE)
-  }
-  const int nnz_offd = static_cast<int>(offd_cols.size());
-  std::sort(offd_cols.begin(), offd_cols.end());
-  offd_cols.erase(std::unique(offd_cols.begin(), offd_cols.end()), offd_cols.end());
-  const int n_offd = static_cast<int>(offd_cols.size());
-
-  HYPRE_BigInt starts[2] = {R.lo, R.hi};
-  hypre_ParCSRMatrix* P =
-      hypre_ParCSRMatrixCreate(comm, R.n, R.n, starts, starts, n_offd, nnz_diag, nnz_offd);
-  hypre_ParCSRMatrixInitialize(P);
-  if (n_offd > 0 && !hypre_ParCSRMatrixColMapOffd(P))
-    hypre_ParCSRMatrixColMapOffd(P) = hypre_CTAlloc(HYPRE_BigInt, n_offd, HYPRE_MEMORY_HOST);
-  std::copy(offd_cols.begin(), offd_cols.end(), hypre_ParCSRMatrixColMapOffd(P));
-  hypre_CSRMatrix* diag = hypre_ParCSRMatrixDiag(P);
-  hypre_CSRMatrix* offd = hypre_ParCSRMatrixOffd(P);
-  int* di = hypre_CSRMatrixI(diag);
-  int* dj = hypre_CSRMatrixJ(diag);
-  double* dv = hypre_CSRMatrixData(diag);
-  int* oi = hypre_CSRMatrixI(offd);
-  int* oj = hypre_CSRMatrixJ(offd);
-  double* ov = hypre_CSRMatrixData(offd);
-  // Row offsets first (sequential prefix sums), then the rows in parallel.
-  di[0] = 0;
-  oi[0] = 0;
   for (int i = 0; i < m; ++i) {
     int nd = 0;
     bool has_diagonal = false;
@@ -112,11 +79,30 @@ hypre_ParCSRMatrix* to_parcsr(MPI_Comm comm, const LocalRows& R) {
       if (j >= R.lo && j < R.hi) {
         ++nd;
         has_diagonal |= j == R.lo + i;
+      } else {
+        offd_cols.push_back(j);
       }
     }
     di[i + 1] = di[i] + nd + (has_diagonal ? 0 : 1);
     oi[i + 1] = oi[i] + (R.end[i] - R.begin[i] - nd);
   }
+  std::sort(offd_cols.begin(), offd_cols.end());
+  offd_cols.erase(std::unique(offd_cols.begin(), offd_cols.end()), offd_cols.end());
+  const int n_offd = static_cast<int>(offd_cols.size());
+
+  HYPRE_BigInt starts[2] = {R.lo, R.hi};
+  hypre_ParCSRMatrix* P =
+      hypre_ParCSRMatrixCreate(comm, R.n, R.n, starts, starts, n_offd, di[m], oi[m]);
+  hypre_ParCSRMatrixInitialize(P);  // allocates col_map_offd too
+  std::copy(offd_cols.begin(), offd_cols.end(), hypre_ParCSRMatrixColMapOffd(P));
+  hypre_CSRMatrix* diag = hypre_ParCSRMatrixDiag(P);
+  hypre_CSRMatrix* offd = hypre_ParCSRMatrixOffd(P);
+  std::copy(di.begin(), di.end(), hypre_CSRMatrixI(diag));
+  std::copy(oi.begin(), oi.end(), hypre_CSRMatrixI(offd));
+  int* dj = hypre_CSRMatrixJ(diag);
+  double* dv = hypre_CSRMatrixData(diag);
+  int* oj = hypre_CSRMatrixJ(offd);
+  double* ov = hypre_CSRMatrixData(offd);
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < m; ++i) {
     int w = di[i] + 1;
@@ -458,8 +444,11 @@ class HypreSolver final : public LinearSolver {
     if (rows_ != rows.n || lo_ != rows.lo || hi_ != rows.hi) {
       for (hypre_ParVector** v : {&b_, &x_, &r_}) {
         if (*v) hypre_ParVectorDestroy(*v);
-        *v = make_vector(comm_, rows.n, rows.lo, rows.hi);
+        *v = nullptr;
       }
+      b_ = make_vector(comm_, rows.n, rows.lo, rows.hi);
+      x_ = make_vector(comm_, rows.n, rows.lo, rows.hi);
+      if (size_ > 1) r_ = make_vector(comm_, rows.n, rows.lo, rows.hi);  // residual(): ranks only
       rows_ = rows.n;
       lo_ = rows.lo;
       hi_ = rows.hi;
