@@ -1,5 +1,7 @@
 #include "isph/neighbours/neighbour_list.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -59,23 +61,33 @@ void NeighbourList::build(std::span<const Vec2> position, std::span<const std::u
       }
   };
 
-  // Two passes (count, then fill) keep the build parallel and the result independent of
-  // the number of threads.
-  row_count_.assign(n_rows, 0);
-#pragma omp parallel for schedule(static)
-  for (std::size_t a = 0; a < n_rows; ++a) {
-    int count = 0;
-    for_each_candidate(a, [&](int) { ++count; });
-    row_count_[a] = count;
-  }
+  // One pass: each thread lists the rows of its contiguous share into its own buffer, then
+  // the buffers are laid end to end in row order, so the result does not depend on the number
+  // of threads.
+  row_count_.resize(n_rows);
   offsets_.resize(n_rows + 1);
-  offsets_[0] = 0;
-  for (std::size_t a = 0; a < n_rows; ++a) offsets_[a + 1] = offsets_[a] + row_count_[a];
-  indices_.resize(static_cast<std::size_t>(offsets_[n_rows]));
-#pragma omp parallel for schedule(static)
-  for (std::size_t a = 0; a < n_rows; ++a) {
-    int k = offsets_[a];
-    for_each_candidate(a, [&](int b) { indices_[k++] = b; });
+#pragma omp parallel
+  {
+    const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+#pragma omp single
+    thread_rows_.resize(nt);
+    std::vector<int>& rows = thread_rows_[t];
+    rows.clear();
+    const std::size_t lo = n_rows * t / nt, hi = n_rows * (t + 1) / nt;
+    for (std::size_t a = lo; a < hi; ++a) {
+      const std::size_t start = rows.size();
+      for_each_candidate(a, [&](int b) { rows.push_back(b); });
+      row_count_[a] = static_cast<int>(rows.size() - start);
+    }
+#pragma omp barrier
+#pragma omp single
+    {
+      offsets_[0] = 0;
+      for (std::size_t a = 0; a < n_rows; ++a) offsets_[a + 1] = offsets_[a] + row_count_[a];
+      indices_.resize(static_cast<std::size_t>(offsets_[n_rows]));
+    }
+    std::copy(rows.begin(), rows.end(), indices_.begin() + offsets_[lo]);
   }
 }
 

@@ -36,6 +36,7 @@ class NeighbourList {
   std::vector<int> cell_fill_;
   std::vector<int> particle_cell_;
   std::vector<int> row_count_;
+  std::vector<std::vector<int>> thread_rows_;  // one buffer per thread
 };
 
 // Keeps a Verlet neighbour list valid for the positions it is asked about.

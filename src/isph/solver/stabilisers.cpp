@@ -7,6 +7,9 @@ namespace isph {
 void shift_particles(const NeighbourList& nbr, const CubicSpline& kernel, Particles& p,
                      double coefficient, double dt, double max_shift, std::span<Vec2> shift) {
   const double h = kernel.smoothing_length();
+  // Candidates clearly beyond the support are skipped before the square root; the margin
+  // leaves the decision at the support's edge to the test on r below.
+  const double beyond2 = 1.0001 * kernel.support() * kernel.support();
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < p.n_fluid; ++a) {
     shift[a] = {};
@@ -15,6 +18,7 @@ void shift_particles(const NeighbourList& nbr, const CubicSpline& kernel, Partic
     bool near_surface = p.free_surface[a] != 0;
     for (int b : nbr.of(a)) {
       const Vec2 r_ab = p.position[a] - p.position[b];
+      if (norm2(r_ab) > beyond2) continue;
       const double r = norm(r_ab);
       if (r >= kernel.support()) continue;
       grad_c += (p.mass[b] / p.density[b]) * kernel.gradient(r_ab, r);

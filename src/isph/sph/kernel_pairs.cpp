@@ -1,5 +1,6 @@
 #include "isph/sph/kernel_pairs.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace isph {
@@ -9,23 +10,20 @@ void KernelPairs::build(const NeighbourList& nbr, const CubicSpline& kernel,
                         std::span<double> density) {
   const std::size_t n = nbr.n_rows();
   const double support2 = kernel.support() * kernel.support();
-  // Count, then fill: parallel, and the result does not depend on the number of threads.
+  const std::vector<int>& cap = nbr.offsets();
+  // One pass writes each row's pairs at the start of its neighbour-list row (a list row holds
+  // every candidate, so it has room), then the rows are packed to the front in order: the
+  // result is the same for any number of threads.
   row_count_.resize(n);
-#pragma omp parallel for schedule(static)
-  for (std::size_t a = 0; a < n; ++a) {
-    int count = 0;
-    for (int b : nbr.of(a)) count += norm2(position[a] - position[b]) < support2 ? 1 : 0;
-    row_count_[a] = count;
+  // Never shrunk, so that growing back costs no fill of memory the next build overwrites.
+  if (neighbour_.size() < nbr.n_entries()) {
+    neighbour_.resize(nbr.n_entries());
+    factor_.resize(nbr.n_entries());
   }
-  offsets_.resize(n + 1);
-  offsets_[0] = 0;
-  for (std::size_t a = 0; a < n; ++a) offsets_[a + 1] = offsets_[a] + row_count_[a];
-  neighbour_.resize(static_cast<std::size_t>(offsets_[n]));
-  factor_.resize(static_cast<std::size_t>(offsets_[n]));
   const bool with_density = !density.empty();
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
-    std::size_t k = static_cast<std::size_t>(offsets_[a]);
+    std::size_t k = static_cast<std::size_t>(cap[a]);
     double rho = 0.0;
     for (int b : nbr.of(a)) {
       const double r2 = norm2(position[a] - position[b]);
@@ -42,7 +40,18 @@ void KernelPairs::build(const NeighbourList& nbr, const CubicSpline& kernel,
       }
       ++k;
     }
+    row_count_[a] = static_cast<int>(k) - cap[a];
     if (with_density) density[a] = rho;
+  }
+  offsets_.resize(n + 1);
+  offsets_[0] = 0;
+  for (std::size_t a = 0; a < n; ++a) {
+    const int from = cap[a], to = offsets_[a], count = row_count_[a];
+    if (from != to) {  // to < from: moving to the front never overwrites a row not yet moved
+      std::copy_n(neighbour_.begin() + from, count, neighbour_.begin() + to);
+      std::copy_n(factor_.begin() + from, count, factor_.begin() + to);
+    }
+    offsets_[a + 1] = to + count;
   }
 }
 

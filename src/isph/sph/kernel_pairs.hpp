@@ -21,7 +21,9 @@ class KernelPairs {
              std::span<const double> mass = {}, std::span<double> density = {});
 
   std::size_t n_rows() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
-  std::size_t n_pairs() const { return neighbour_.size(); }
+  std::size_t n_pairs() const {
+    return offsets_.empty() ? 0 : static_cast<std::size_t>(offsets_.back());
+  }
   // Pairs of row a are k in [begin(a), end(a)), in the neighbour list's order, a itself
   // included (with F = 0).
   int begin(std::size_t a) const { return offsets_[a]; }
