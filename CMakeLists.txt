@@ -18,50 +18,77 @@ find_package(fmt REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 # hypre (BoomerAMG for large PPE systems): Debian ships no CMake config for it, and builds
 # it with MPI, so MPI comes too (the solver initialises MPI itself; ppe.solver_ranks > 1 starts
-# worker ranks of the same program, see src/isph/ppe/solver_ranks.hpp).
+# worker ranks of the same program, see src/numerics/isph/ppe/solver_ranks.hpp).
 find_package(MPI REQUIRED COMPONENTS CXX)
 find_path(HYPRE_INCLUDE_DIR HYPRE.h PATH_SUFFIXES hypre REQUIRED)
 find_library(HYPRE_LIBRARY HYPRE REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
-add_library(isph_core
-  src/isph/neighbours/neighbour_list.cpp
-  src/isph/sph/kernel_pairs.cpp
-  src/isph/sph/operators.cpp
-  src/isph/boundary/walls.cpp
-  src/isph/cases/builder.cpp
-  src/isph/cases/solitary_wave.cpp
-  src/isph/cases/names.cpp
-  src/isph/ppe/assembly.cpp
-  src/isph/ppe/linear_solver.cpp
-  src/isph/ppe/parcsr.cpp
-  src/isph/ppe/amg_reuse.cpp
-  src/isph/ppe/amg_krylov.cpp
-  src/isph/ppe/solver_ranks.cpp
-  src/isph/ppe/hypre_solver.cpp
-  src/isph/solver/simulation.cpp
-  src/isph/solver/stabilisers.cpp
-  src/isph/diagnostics/measurements.cpp
-  src/isph/diagnostics/wave_gauge.cpp
-  src/isph/io/case_reader.cpp
-  src/isph/io/writers.cpp
-  src/isph/io/runner.cpp
-  src/isph/io/preflight.cpp
-  src/isph/io/output_folder.cpp
-  src/isph/io/stop_request.cpp
-  src/isph/io/checkpoint.cpp
-  src/isph/io/resume.cpp
+# The layers, lowest first (docs/code-layout.md). Each has its own include root, src/<layer>,
+# and links only the layers below it, so a header included against the order is not found.
+# core: value types, parameters, errors (headers only).
+add_library(isph_core INTERFACE)
+target_include_directories(isph_core INTERFACE src/core)
+
+# numerics: neighbours, SPH operators, walls, case builder, PPE assembly and Eigen's solvers,
+# measurements.
+add_library(isph_numerics
+  src/numerics/isph/neighbours/neighbour_list.cpp
+  src/numerics/isph/sph/kernel_pairs.cpp
+  src/numerics/isph/sph/operators.cpp
+  src/numerics/isph/boundary/walls.cpp
+  src/numerics/isph/cases/builder.cpp
+  src/numerics/isph/cases/solitary_wave.cpp
+  src/numerics/isph/cases/names.cpp
+  src/numerics/isph/ppe/assembly.cpp
+  src/numerics/isph/ppe/linear_solver.cpp
+  src/numerics/isph/diagnostics/measurements.cpp
+  src/numerics/isph/diagnostics/wave_gauge.cpp
 )
-target_include_directories(isph_core PUBLIC src)
-target_compile_definitions(isph_core PUBLIC ISPH_VERSION="${PROJECT_VERSION}")
-target_link_libraries(isph_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus fmt::fmt OpenMP::OpenMP_CXX)
-# hypre's headers are only seen by the solver that wraps it.
-target_include_directories(isph_core SYSTEM PRIVATE ${HYPRE_INCLUDE_DIR})
-target_link_libraries(isph_core PRIVATE ${HYPRE_LIBRARY} MPI::MPI_CXX)
+target_include_directories(isph_numerics PUBLIC src/numerics)
+target_link_libraries(isph_numerics PUBLIC isph_core Eigen3::Eigen fmt::fmt OpenMP::OpenMP_CXX)
+
+# hypre: the hypre solver (one rank or several) and the choice among all solvers. hypre's and
+# MPI's headers are seen here only.
+add_library(isph_hypre
+  src/hypre/isph/hypre/parcsr.cpp
+  src/hypre/isph/hypre/amg_reuse.cpp
+  src/hypre/isph/hypre/amg_krylov.cpp
+  src/hypre/isph/hypre/solver_ranks.cpp
+  src/hypre/isph/hypre/hypre_solver.cpp
+  src/hypre/isph/hypre/solver_choice.cpp
+)
+target_include_directories(isph_hypre PUBLIC src/hypre)
+target_link_libraries(isph_hypre PUBLIC isph_numerics)
+target_include_directories(isph_hypre SYSTEM PRIVATE ${HYPRE_INCLUDE_DIR})
+target_link_libraries(isph_hypre PRIVATE ${HYPRE_LIBRARY} MPI::MPI_CXX)
+
+# solver: the projection time step.
+add_library(isph_solver
+  src/solver/isph/solver/simulation.cpp
+  src/solver/isph/solver/stabilisers.cpp
+)
+target_include_directories(isph_solver PUBLIC src/solver)
+target_link_libraries(isph_solver PUBLIC isph_hypre)
+
+# io: case files, outputs, runs, checkpoints.
+add_library(isph_io
+  src/io/isph/io/case_reader.cpp
+  src/io/isph/io/writers.cpp
+  src/io/isph/io/runner.cpp
+  src/io/isph/io/preflight.cpp
+  src/io/isph/io/output_folder.cpp
+  src/io/isph/io/stop_request.cpp
+  src/io/isph/io/checkpoint.cpp
+  src/io/isph/io/resume.cpp
+)
+target_include_directories(isph_io PUBLIC src/io)
+target_compile_definitions(isph_io PUBLIC ISPH_VERSION="${PROJECT_VERSION}")
+target_link_libraries(isph_io PUBLIC isph_solver tomlplusplus::tomlplusplus)
 
 add_executable(isph app/main.cpp)
-target_link_libraries(isph PRIVATE isph_core CLI11::CLI11)
+target_link_libraries(isph PRIVATE isph_io CLI11::CLI11)
 target_compile_definitions(isph PRIVATE ISPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 if(ISPH_BUILD_BENCH)

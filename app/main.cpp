@@ -22,6 +22,8 @@
 #include <thread>
 
 #include "isph/cases/names.hpp"
+#include "isph/core/errors.hpp"
+#include "isph/hypre/solver_ranks.hpp"
 #include "isph/io/case_reader.hpp"
 #include "isph/io/output_folder.hpp"
 #include "isph/io/preflight.hpp"
@@ -29,7 +31,6 @@
 #include "isph/io/runner.hpp"
 #include "isph/io/stop_request.hpp"
 #include "isph/io/writers.hpp"
-#include "isph/ppe/solver_ranks.hpp"
 #include "isph/solver/simulation.hpp"
 
 namespace {
@@ -43,7 +44,7 @@ int run(const std::string& file, const std::string& out, const std::vector<std::
         bool no_snapshots, bool overwrite) {
   // Everything that can be bad input is found before the output folder is touched.
   isph::PreparedCase prepared = isph::prepare_case(file, sets);
-  const isph::Case& c = prepared.config;
+  const isph::CaseFile& c = prepared.config;
   // Stopped while the case was being built: nothing written, nothing removed.
   if (const int sig = isph::stop_request().load()) return 128 + sig;
   // The folder is checked (or cleared) before saying that the run starts; run_case checks it
@@ -57,7 +58,7 @@ int run(const std::string& file, const std::string& out, const std::vector<std::
   options.overrides = sets;
   std::fprintf(stderr, "isph: %s (%s), output in %s\n", c.name.c_str(),
                isph::to_string(c.ppe.source_term).c_str(), out.c_str());
-  return finish(isph::run_case(*prepared.simulation, out, options), out);
+  return finish(isph::run_case(prepared.config, *prepared.simulation, out, options), out);
 }
 
 // isph run --resume DIR: the run in DIR from its newest readable checkpoint, with `sets`
@@ -75,7 +76,7 @@ int resume(const std::string& dir, const std::vector<std::string>& sets, bool no
   options.checkpoint_slot = r.next_slot;
   std::fprintf(stderr, "isph: resuming %s from %s (t = %.6g s, step %ld)\n", dir.c_str(),
                r.file.filename().c_str(), r.simulation->time(), r.simulation->step_count());
-  return finish(isph::run_case(*r.simulation, dir, options), dir);
+  return finish(isph::run_case(r.config, *r.simulation, dir, options), dir);
 }
 
 // The exit code of a run, with the line that says how it ended.
@@ -102,7 +103,7 @@ int finish(const isph::RunSummary& s, const std::string& out) {
 
 int check(const std::string& file, const std::vector<std::string>& sets) {
   const isph::PreparedCase prepared = isph::prepare_case(file, sets);
-  const isph::Case& c = prepared.config;
+  const isph::CaseFile& c = prepared.config;
   const auto& p = prepared.simulation->particles();
   const isph::ResourceEstimate& e = prepared.estimate;
   std::cout << fmt::format("{}: {} fluid, {} wall, {} dummy particles; h = {:.4g} m\n", c.name,
@@ -325,7 +326,7 @@ void prepare_study_folder(const fs::path& dir, const std::vector<Variant>& varia
   }
 }
 
-std::string study_json(const isph::Case& c, const std::string& file,
+std::string study_json(const isph::CaseFile& c, const std::string& file,
                        const std::vector<std::string>& sets, int jobs, const char* status,
                        double seconds, const std::vector<Variant>& variants) {
   toml::table root;
@@ -369,11 +370,13 @@ int study(const std::string& file, const std::string& out, const std::vector<std
           bool overwrite) {
   // Bad input stops here, before any run.
   const isph::PreparedCase prepared = isph::prepare_case(file, sets);
-  const isph::Case& c = prepared.config;
+  const isph::CaseFile& c = prepared.config;
   std::vector<Variant> variants;
-  for (const isph::SourceTermInfo& s : isph::kSourceTerms) {  // one variant per source term
-    const std::string name = isph::to_string(s.term);
-    const double weight = s.density_weight < 0.0 ? c.ppe.theta : s.density_weight;
+  for (const isph::SourceTerm term : isph::kSourceTerms) {  // one variant per source term
+    const std::string name = isph::to_string(term);
+    isph::PpeParams ppe = c.ppe;
+    ppe.source_term = term;
+    const double weight = ppe.density_weight();
     variants.push_back(make_variant(name, {"ppe.source_term=" + name}, name, weight));
   }
   std::vector<std::string> thetas;

@@ -1,6 +1,6 @@
 find_package(benchmark REQUIRED)
 add_executable(isph_bench bench_kernels.cpp)
-target_link_libraries(isph_bench PRIVATE isph_core benchmark::benchmark)
+target_link_libraries(isph_bench PRIVATE isph_io benchmark::benchmark)
 # The "hypre alone" benchmark calls hypre directly.
 target_include_directories(isph_bench SYSTEM PRIVATE ${HYPRE_INCLUDE_DIR})
 target_link_libraries(isph_bench PRIVATE ${HYPRE_LIBRARY} MPI::MPI_CXX)

@@ -16,12 +16,14 @@
 #include <vector>
 
 #include "isph/cases/builder.hpp"
+#include "isph/cases/names.hpp"
+#include "isph/hypre/hypre_solver.hpp"
+#include "isph/hypre/solver_choice.hpp"
+#include "isph/hypre/solver_ranks.hpp"
 #include "isph/kernel/cubic_spline.hpp"
 #include "isph/neighbours/neighbour_list.hpp"
 #include "isph/ppe/assembly.hpp"
-#include "isph/ppe/hypre_solver.hpp"
 #include "isph/ppe/linear_solver.hpp"
-#include "isph/ppe/solver_ranks.hpp"
 #include "isph/solver/simulation.hpp"
 #include "isph/sph/operators.hpp"
 

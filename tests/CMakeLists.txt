@@ -4,7 +4,7 @@ include(GoogleTest)
 # The entry of both test programs: GoogleTest, unless the process is a solver rank that a
 # test's hypre solver started (HypreOptions::ranks > 1).
 add_library(isph_test_main OBJECT test_main.cpp)
-target_link_libraries(isph_test_main PRIVATE isph_core GTest::gtest)
+target_link_libraries(isph_test_main PRIVATE isph_hypre GTest::gtest)
 
 # `ctest -L unit`: the parts on their own, each test well under a second.
 add_executable(isph_unit_tests
@@ -30,7 +30,7 @@ add_executable(isph_validation_tests
   test_resume.cpp
 )
 foreach(tests isph_unit_tests isph_validation_tests)
-  target_link_libraries(${tests} PRIVATE isph_test_main isph_core GTest::gtest)
+  target_link_libraries(${tests} PRIVATE isph_test_main isph_io GTest::gtest)
   target_compile_definitions(${tests} PRIVATE
     ISPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ISPH_BINARY="$<TARGET_FILE:isph>")
@@ -44,3 +44,6 @@ gtest_discover_tests(isph_validation_tests DISCOVERY_TIMEOUT 60
 add_test(NAME ImpactScore.KnownCurves
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/test_impact_score.py)
 set_tests_properties(ImpactScore.KnownCurves PROPERTIES LABELS unit TIMEOUT 60)
+# The layer order of the sources (docs/code-layout.md), inside the libraries too.
+add_test(NAME LayerIncludes COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/check_layers.py)
+set_tests_properties(LayerIncludes PROPERTIES LABELS unit TIMEOUT 60)

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "isph/ppe/amg_reuse.hpp"
+#include "isph/hypre/amg_reuse.hpp"
 
 namespace {
 

@@ -87,8 +87,10 @@ bool same_value(std::string text, const toml::node& value) {
 
 TEST(CaseFileDocs, EveryKeyAndDefaultAsTheCodeHasThem) {
   const auto docs = documented_keys();
-  const toml::table isph = isph::case_to_table(isph::scheme_defaults(isph::Scheme::isph));
-  const toml::table paper = isph::case_to_table(isph::scheme_defaults(isph::Scheme::paper));
+  const toml::table isph =
+      isph::case_to_table(isph::CaseFile(isph::scheme_defaults(isph::Scheme::isph)));
+  const toml::table paper =
+      isph::case_to_table(isph::CaseFile(isph::scheme_defaults(isph::Scheme::paper)));
   const std::set<std::string> required = {"spacing", "end"};
   int checked = 0;
   for (const char* section : {"fluid", "particles", "time", "ppe", "boundary", "stabilisation"}) {

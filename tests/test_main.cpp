@@ -2,7 +2,7 @@
 // hypre solver started (HypreOptions::ranks > 1).
 #include <gtest/gtest.h>
 
-#include "isph/ppe/solver_ranks.hpp"
+#include "isph/hypre/solver_ranks.hpp"
 
 int main(int argc, char** argv) {
   if (auto rc = isph::maybe_run_solver_worker(argc, argv)) return *rc;

@@ -279,14 +279,14 @@ TEST(PaperCases, ShippedCasesReadAndBuild) {
   for (const Expect& e : {Expect{"dambreak_colagrossi2003.toml", 5000, 5000},
                           Expect{"solitary_robertson2013_h0532.toml", 16000, 18500},
                           Expect{"solitary_robertson2013_h1064.toml", 12500, 14500}}) {
-    const Case c = read_case(kCases + e.file, {});
+    const CaseFile c = read_case(kCases + e.file, {});
     const BuiltCase b = build_case(c);
     EXPECT_GE(static_cast<long>(b.particles.n_fluid), e.min_fluid) << e.file;
     EXPECT_LE(static_cast<long>(b.particles.n_fluid), e.max_fluid) << e.file;
     for (const auto& r : c.references)
       EXPECT_FALSE(r.resolved_file.empty()) << e.file << ": " << r.file << " not found";
   }
-  const Case col = read_case(kCases + "dambreak_colagrossi2003.toml", {});
+  const CaseFile col = read_case(kCases + "dambreak_colagrossi2003.toml", {});
   EXPECT_NEAR(col.time.end * std::sqrt(9.81 / 1.0), 8.0, 1e-3);
   EXPECT_EQ(col.probes.at(0).name, "P1");
   EXPECT_NEAR(col.probes.at(0).position.y, 0.2, 1e-12);

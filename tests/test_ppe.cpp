@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "isph/cases/builder.hpp"
+#include "isph/hypre/solver_choice.hpp"
 #include "isph/ppe/assembly.hpp"
 #include "isph/ppe/linear_solver.hpp"
 #include "isph/sph/operators.hpp"

@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "isph/cases/builder.hpp"
+#include "isph/cases/names.hpp"
+#include "isph/hypre/solver_choice.hpp"
 #include "isph/ppe/assembly.hpp"
 #include "isph/ppe/linear_solver.hpp"
 #include "isph/sph/operators.hpp"

@@ -1,0 +1,55 @@
+#pragma once
+// What a case file says about its geometry and its measurements: fluid regions, walls,
+// probes, gauges and the initial solitary wave. Plain data.
+#include <string>
+#include <vector>
+
+#include "isph/core/vec2.hpp"
+
+namespace isph {
+
+struct FluidBlock {
+  Vec2 min, max;
+};
+
+struct FluidPolygon {
+  std::vector<Vec2> points;
+};
+
+enum class FluidSide { left, right };
+
+struct WallSpec {
+  std::string name;
+  std::vector<Vec2> points;  // a polyline; closed when the last point equals the first
+  FluidSide fluid_side = FluidSide::left;
+};
+
+struct ProbeSpec {
+  std::string name;
+  Vec2 position;
+};
+
+struct ForceGaugeSpec {
+  std::string name;
+  std::string wall;
+  Vec2 from, to;
+  double width = 1.0;  // m; 1 gives force per unit width (N/m)
+};
+
+// Free-surface elevation gauge at a fixed x (gauges.csv, m). See diagnostics/wave_gauge.hpp
+// for the definition of the surface height.
+struct WaveGaugeSpec {
+  std::string name;
+  double x = 0.0;
+};
+
+// Initial solitary wave (first-order Boussinesq, see cases/solitary_wave.hpp):
+// eta = H sech^2(k (x - x0)), k = sqrt(3H / (4 d^3)), c = sqrt(g (d + H)).
+struct SolitaryWaveSpec {
+  double height = 0.0;             // H, m
+  double depth = 0.0;              // d, still-water depth under the wave, m
+  double crest_x = 0.0;            // x0, m
+  double still_water_level = 0.0;  // y of the still-water surface; defaults to depth (bed at y = 0)
+};
+
+}  // namespace isph

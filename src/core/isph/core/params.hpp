@@ -1,0 +1,115 @@
+#pragma once
+// The parameters the numerics read (fluid, particles, time, PPE, boundary, stabilisation), as
+// resolved from a case file. Plain data; their names in a case file are in cases/names.hpp.
+#include "isph/core/vec2.hpp"
+
+namespace isph {
+
+// The PPE source term (Eqs. 10, 13, 14). Its weight on the density-invariant part is theta.
+enum class SourceTerm { density, divergence, mixed };
+
+struct FluidParams {
+  double rest_density = 1000.0;  // kg/m^3
+  double viscosity = 1e-6;       // kinematic, m^2/s
+  Vec2 gravity{0.0, -9.81};      // m/s^2
+};
+
+struct ParticleParams {
+  double spacing = 0.0;         // m
+  double h_over_spacing = 1.3;  // kappa: h = kappa dx
+};
+
+struct TimeParams {
+  double end = 0.0;              // s
+  double output_interval = 0.0;  // s between snapshots; 0 writes only the first and last
+  long max_steps = -1;           // optional cap
+  // s between checkpoints (isph run --resume); 0: only every 5 min of wall-clock and on a stop
+  double checkpoint_interval = 0.0;
+  double dt = 0.0;                  // fixed step when > 0
+  double cfl = 0.2;                 // dt <= cfl h / max|u|
+  double viscous_number = 0.125;    // dt <= viscous_number h^2 / nu
+  double body_force_number = 0.25;  // dt <= body_force_number sqrt(h / |g|)
+  double dt_max = 1e-3;             // s, cap
+  double dt_min = 1e-7;             // s, below this the run is declared failed
+};
+
+enum class DummyPressure { wall, hydrostatic };
+enum class Preconditioner { ilut, jacobi };
+// The PPE linear solver: Eigen's BiCGSTAB (preconditioner below), hypre's BoomerAMG under a
+// Krylov method, or auto: Eigen below auto_crossover unknowns, hypre from there on.
+enum class PpeSolver { automatic, eigen, hypre };
+enum class Krylov { bicgstab, gmres };  // the Krylov method around BoomerAMG (hypre only)
+// Which particles are free surface (p = 0), docs/numerics.md §4: rho* < beta rho0 (Shao & Lo
+// 2003), position divergence below a limit (Lee et al. 2008), either, or auto (see
+// PpeParams::surface_criterion()).
+enum class SurfaceCriterion { automatic, density, position_divergence, either };
+// The pressure gradient (Eq. 17) on free-surface particles: as it is, or divided by the
+// fraction of the kernel support that is filled (docs/numerics.md §4).
+enum class SurfaceGradient { renormalised, symmetric };
+
+struct PpeParams {
+  SourceTerm source_term = SourceTerm::mixed;
+  double theta = 0.03;  // weight of the density-invariant part (mixed only)
+  SurfaceCriterion free_surface_criterion = SurfaceCriterion::automatic;
+  double free_surface_threshold = 0.99;  // beta: rho* < beta rho0 is free surface
+  // Lee et al. (2008): a position divergence (2 inside a 2D fluid) below this is free surface.
+  double free_surface_position_divergence = 1.5;
+  SurfaceGradient free_surface_gradient = SurfaceGradient::renormalised;
+  PpeSolver solver = PpeSolver::eigen;  // Jacobi-BiCGSTAB unless the case asks otherwise
+  Preconditioner preconditioner = Preconditioner::jacobi;  // eigen only
+  Krylov krylov = Krylov::bicgstab;                        // hypre only
+  int auto_crossover = 1500;  // auto: unknowns from which hypre is used (measured)
+  bool amg_reuse = true;      // hypre: keep the AMG setup while it works
+  int solver_ranks = 1;       // hypre: MPI ranks of the solve (workers spawned)
+  double tolerance = 1e-8;    // relative residual
+  int max_iterations = 2000;
+  double eta_over_h = 0.1;  // eta = 0.1 h in Eq. 19
+
+  // The free-surface criterion in force: "auto" is the density criterion where the density
+  // part of the source dominates (theta >= 0.2: density, and mixed with a large theta), the
+  // position divergence otherwise. Measured in the still tank (docs/numerics.md §4): mixed
+  // with the position divergence is calm at theta 0.03-0.1 and fails from theta 0.7; with the
+  // density criterion it swings at theta 0.1 and is calm from 0.3.
+  SurfaceCriterion surface_criterion() const {
+    if (free_surface_criterion != SurfaceCriterion::automatic) return free_surface_criterion;
+    return density_weight() >= 0.2 ? SurfaceCriterion::density
+                                   : SurfaceCriterion::position_divergence;
+  }
+
+  // Weight of the density-invariant part of Eq. 14: 1 for density, 0 for divergence, theta
+  // for mixed.
+  double density_weight() const {
+    switch (source_term) {
+      case SourceTerm::density:
+        return 1.0;
+      case SourceTerm::divergence:
+        return 0.0;
+      case SourceTerm::mixed:
+        break;
+    }
+    return theta;
+  }
+};
+
+struct BoundaryParams {
+  int dummy_layers = 2;        // layers behind the wall particles
+  double spacing_ratio = 1.0;  // boundary spacing / fluid spacing
+  double wall_offset = 0.5;    // wall particles this many boundary spacings behind the wall line
+  DummyPressure dummy_pressure = DummyPressure::wall;
+  double max_escaped_fraction = 0.01;  // more escaped fluid particles than this fails the run
+};
+
+enum class Shifting { none, lind2012 };
+
+struct StabilisationParams {
+  Shifting shifting = Shifting::none;
+  double shifting_coefficient = 2.0;   // A in dr = -A h |u| dt grad C (Lind et al. 2012)
+  double shifting_max_fraction = 0.2;  // |dr| capped at this fraction of dx
+  bool clamp_negative_pressure = false;
+  // Keeps fluid particles at least wall_guard_distance * dx in front of the wall line,
+  // removing the velocity component into the wall (a collision model, as in Lee et al. 2011).
+  bool wall_guard = false;
+  double wall_guard_distance = 0.25;
+};
+
+}  // namespace isph

@@ -1,0 +1,61 @@
+#pragma once
+// A case: everything the numerics need of a run, resolved from the case file (the report's
+// settings are io/case_file.hpp's). Plain data, no I/O.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "isph/core/geometry.hpp"
+#include "isph/core/params.hpp"
+
+namespace isph {
+
+// A named set of defaults for the numerical scheme (the top-level key `scheme`); every key a
+// case file sets explicitly overrides its preset value. See scheme_defaults().
+enum class Scheme { isph, paper };
+
+struct Case {
+  std::string name;
+  Scheme scheme = Scheme::isph;
+  FluidParams fluid;
+  ParticleParams particles;
+  TimeParams time;
+  PpeParams ppe;
+  BoundaryParams boundary;
+  StabilisationParams stabilisation;
+  std::vector<FluidBlock> fluid_blocks;
+  std::vector<FluidPolygon> fluid_polygons;
+  std::vector<WallSpec> walls;
+  std::vector<ProbeSpec> probes;
+  std::vector<ForceGaugeSpec> force_gauges;
+  std::vector<WaveGaugeSpec> wave_gauges;
+  std::optional<SolitaryWaveSpec> solitary_wave;  // [initial.solitary_wave]
+
+  double smoothing_length() const { return particles.h_over_spacing * particles.spacing; }
+};
+
+// The defaults a case file gets under each scheme. The structs above hold the paper's method
+// (Gui, Dong & Shao 2014) with the free surface of docs/numerics.md §4; on top of it:
+// - "isph" (the default): the best configuration measured (docs/numerics.md §8): the wall guard,
+//   Lind et al. (2012) shifting, negative pressures clamped to zero, and the linear solver
+//   chosen by size (ppe.solver = "auto"). Without the guard the walls of this boundary
+//   treatment let particles through at a dam break's first impact and at the contact line of
+//   still water.
+// - "paper": the paper's scheme as published: no stabiliser, the density free-surface
+//   criterion and the plain pressure gradient of Eq. 17 on surface particles.
+inline Case scheme_defaults(Scheme scheme) {
+  Case c;
+  c.scheme = scheme;
+  c.ppe.solver = PpeSolver::automatic;
+  if (scheme == Scheme::isph) {
+    c.stabilisation.wall_guard = true;
+    c.stabilisation.shifting = Shifting::lind2012;
+    c.stabilisation.clamp_negative_pressure = true;
+  } else {
+    c.ppe.free_surface_criterion = SurfaceCriterion::density;
+    c.ppe.free_surface_gradient = SurfaceGradient::symmetric;
+  }
+  return c;
+}
+
+}  // namespace isph

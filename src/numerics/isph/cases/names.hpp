@@ -1,0 +1,96 @@
+#pragma once
+// The one name table of each named choice in a case file. The reader, the writer of the
+// resolved configuration (run.json, isph check), to_string() and the test that checks
+// docs/case-file.md all read these, so a name is written once.
+#include <array>
+#include <string>
+#include <string_view>
+#include <utility>
+
+#include "isph/cases/case.hpp"
+
+namespace isph {
+
+template <class E>
+struct NameTable;  // static constexpr std::array<std::pair<std::string_view, E>, N> entries
+
+template <class E>
+using Named = std::pair<std::string_view, E>;
+
+template <>
+struct NameTable<Scheme> {
+  static constexpr std::array entries{Named<Scheme>{"isph", Scheme::isph},
+                                      Named<Scheme>{"paper", Scheme::paper}};
+};
+template <>
+struct NameTable<SourceTerm> {
+  static constexpr std::array entries{Named<SourceTerm>{"density", SourceTerm::density},
+                                      Named<SourceTerm>{"divergence", SourceTerm::divergence},
+                                      Named<SourceTerm>{"mixed", SourceTerm::mixed}};
+};
+template <>
+struct NameTable<SurfaceCriterion> {
+  static constexpr std::array entries{
+      Named<SurfaceCriterion>{"auto", SurfaceCriterion::automatic},
+      Named<SurfaceCriterion>{"density", SurfaceCriterion::density},
+      Named<SurfaceCriterion>{"position_divergence", SurfaceCriterion::position_divergence},
+      Named<SurfaceCriterion>{"either", SurfaceCriterion::either}};
+};
+template <>
+struct NameTable<SurfaceGradient> {
+  static constexpr std::array entries{
+      Named<SurfaceGradient>{"renormalised", SurfaceGradient::renormalised},
+      Named<SurfaceGradient>{"symmetric", SurfaceGradient::symmetric}};
+};
+template <>
+struct NameTable<PpeSolver> {
+  static constexpr std::array entries{Named<PpeSolver>{"eigen", PpeSolver::eigen},
+                                      Named<PpeSolver>{"hypre", PpeSolver::hypre},
+                                      Named<PpeSolver>{"auto", PpeSolver::automatic}};
+};
+template <>
+struct NameTable<Preconditioner> {
+  static constexpr std::array entries{Named<Preconditioner>{"jacobi", Preconditioner::jacobi},
+                                      Named<Preconditioner>{"ilut", Preconditioner::ilut}};
+};
+template <>
+struct NameTable<Krylov> {
+  static constexpr std::array entries{Named<Krylov>{"bicgstab", Krylov::bicgstab},
+                                      Named<Krylov>{"gmres", Krylov::gmres}};
+};
+template <>
+struct NameTable<DummyPressure> {
+  static constexpr std::array entries{
+      Named<DummyPressure>{"wall", DummyPressure::wall},
+      Named<DummyPressure>{"hydrostatic", DummyPressure::hydrostatic}};
+};
+template <>
+struct NameTable<Shifting> {
+  static constexpr std::array entries{Named<Shifting>{"none", Shifting::none},
+                                      Named<Shifting>{"lind2012", Shifting::lind2012}};
+};
+template <>
+struct NameTable<FluidSide> {
+  static constexpr std::array entries{Named<FluidSide>{"left", FluidSide::left},
+                                      Named<FluidSide>{"right", FluidSide::right}};
+};
+
+template <class E>
+constexpr std::string_view name_of(E value) {
+  for (const auto& [name, v] : NameTable<E>::entries)
+    if (v == value) return name;
+  return "?";
+}
+
+// The names of the tables above.
+std::string to_string(Scheme s);
+std::string to_string(SourceTerm s);
+std::string to_string(PpeSolver s);
+std::string to_string(Krylov k);
+std::string to_string(SurfaceCriterion s);
+
+// The source terms `isph study` runs, in its order.
+inline constexpr std::array kSourceTerms{SourceTerm::density, SourceTerm::divergence,
+                                         SourceTerm::mixed};
+
+}  // namespace isph

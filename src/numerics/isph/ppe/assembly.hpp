@@ -1,0 +1,71 @@
+#pragma once
+// Assembly of the pressure Poisson equation (Eq. 14 with the Laplacian of Eq. 19).
+#include <Eigen/Sparse>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "isph/core/params.hpp"
+#include "isph/core/particles.hpp"
+#include "isph/sph/kernel_pairs.hpp"
+
+namespace isph {
+
+using SparseMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
+
+// Right-hand side of Eq. 14 for one particle:
+// theta (rho0 - rho*)/(rho0 dt^2) + (1 - theta) (div u*)/dt. theta = 1 gives the
+// density-invariant source (Eq. 10), theta = 0 the divergence-free one (Eq. 13).
+inline double ppe_source(double theta, double rest_density, double density_star,
+                         double divergence_star, double dt) {
+  return theta * (rest_density - density_star) / (rest_density * dt * dt) +
+         (1.0 - theta) * divergence_star / dt;
+}
+
+struct PpeSystem {
+  SparseMatrix matrix;  // rows: -(Eq. 19 operator), positive diagonal
+  Eigen::VectorXd rhs;
+  // One row per active fluid and wall particle, in particle order, so the numbering changes
+  // only when particles are re-sorted or leave the flow (and a preconditioner built for an
+  // earlier step stays usable). Free-surface rows are identity rows, p = 0.
+  std::vector<int> unknown_of;   // particle (fluid or wall) -> row, -1 for inactive
+  std::vector<int> particle_of;  // row -> particle
+  std::vector<int> row_id;       // row -> particle id (Particles::id)
+  bool renumbered = true;        // row_id differs from the previous assembly's
+  int free_surface_rows = 0;     // identity rows (p = 0)
+  int anchored = 0;              // unknowns pinned to p = 0 to make detached groups solvable
+  // Row scratch kept between steps (no per-step allocation once sized).
+  std::vector<int> previous_row_id;
+  std::vector<int> row_start;
+  std::vector<int> row_nnz;
+  std::vector<std::uint8_t> chained;  // singularity check: row reaches a p = 0 condition
+};
+
+struct PpeAssemblyInput {
+  const Particles& particles;
+  const KernelPairs& pairs;        // at the positions of `particles`
+  std::span<const double> source;  // per row particle, Eq. 14
+  double rest_density;
+  double eta2;
+  DummyPressure dummy_pressure;
+  Vec2 gravity;
+};
+
+// One equation per fluid and wall particle that is not on the free surface:
+//   sum_b c_ab (p_a - p_b) = -source_a,  c_ab = -m_b 8/(rho_a+rho_b)^2 r.gradW/(r^2+eta^2) >= 0.
+// A dummy neighbour takes its owner's pressure (homogeneous Neumann), optionally plus the
+// hydrostatic difference rho0 g.(r_dummy - r_wall) (higher below the wall particle); free-surface
+// neighbours have p = 0. A free-surface particle's row is p_a = 0. Groups of unknowns with no path
+// to a p = 0 condition (the matrix would be singular) are anchored by pinning one unknown of the
+// group to p = 0.
+void assemble_ppe(const PpeAssemblyInput& in, PpeSystem& sys);
+
+// Pressure of a dummy particle given its owner's pressure.
+inline double dummy_pressure(DummyPressure mode, double owner_pressure, double rest_density,
+                             Vec2 gravity, Vec2 owner_position, Vec2 dummy_position) {
+  if (mode == DummyPressure::hydrostatic)
+    return owner_pressure + rest_density * dot(gravity, dummy_position - owner_position);
+  return owner_pressure;
+}
+
+}  // namespace isph
