@@ -78,14 +78,13 @@ def main():
     sys.path.insert(0, __file__.rsplit("/", 1)[0])
     import study_report as sr  # the study's reader: variants, units, references
 
-    title, config, variants, case_file = sr.load_study(sys.argv[1])
+    title, config, variants, _ = sr.load_study(sys.argv[1])
     report = config.get("report", {})
     units = sr.Units(report)
     curves = {v.name: {n: (t * units.time, val * units.scale[k])
                        for n, (k, t, val) in v.series.items()} for v in variants}
-    refs = {}
-    for r in config.get("reference", []):
-        refs.setdefault(r["probe"], []).append((r["name"], sr.load_reference(r, case_file)))
+    refs, _ = sr.load_references(config)
+    refs = {p: [(r["name"], data) for r, data in lst] for p, lst in refs.items()}
     header, rows = score_rows(curves, refs, report)
     if header is None:
         sys.exit(f"{title}: the case has no [report] score_reference and score_windows")

@@ -36,9 +36,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
 import numpy as np  # noqa: E402
 
-# One colour per source term, so a figure reads the same way in every plot.
-TERM_COLOURS = {"density": "tab:blue", "divergence": "tab:orange", "mixed": "tab:green"}
-OTHER_COLOURS = ["tab:red", "tab:purple", "tab:brown", "tab:pink", "tab:olive", "tab:cyan"]
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+# The study report's CSV reader and colours, so a figure reads the same way in every plot.
+from study_report import COLOURS, OTHER_COLOURS, read_csv  # noqa: E402
 
 
 def reference_dir():
@@ -48,32 +48,6 @@ def reference_dir():
         return env
     repo = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     return os.path.join(os.path.dirname(repo), "shared", "reference")
-
-
-def read_csv(path):
-    """Reads a numeric CSV with a header into {column: array}.
-
-    Returns None when the file is missing. Rows that do not parse (a run killed in the middle
-    of writing a line) are skipped, so a failed run still plots up to where it got.
-    """
-    if not os.path.isfile(path):
-        return None
-    with open(path, encoding="utf-8", errors="replace") as f:
-        header = f.readline().strip()
-        if not header:
-            return None
-        names = [n.strip() for n in header.split(",")]
-        rows = []
-        for line in f:
-            parts = line.strip().split(",")
-            if len(parts) != len(names):
-                continue
-            try:
-                rows.append([float(p) for p in parts])
-            except ValueError:
-                continue
-    data = np.array(rows, dtype=float).reshape(-1, len(names))
-    return {name: data[:, i] for i, name in enumerate(names)}
 
 
 class Run:
@@ -97,7 +71,7 @@ class Run:
         self.gravity = math.hypot(*fluid.get("gravity", [0.0, -9.81]))
         ppe = config.get("ppe", {})
         self.source_term = ppe.get("source_term")
-        if self.source_term is None and self.name in TERM_COLOURS:
+        if self.source_term is None and self.name in COLOURS:
             self.source_term = self.name  # tools/quickstart.sh names folders by source term
         self.theta = ppe.get("theta")
         self.status = self.info.get("status", "unknown" if not self.info else "completed")
@@ -114,7 +88,7 @@ class Run:
         return self.source_term or self.name
 
     def colour(self, index):
-        return TERM_COLOURS.get(self.source_term, OTHER_COLOURS[index % len(OTHER_COLOURS)])
+        return COLOURS.get(self.source_term, OTHER_COLOURS[index % len(OTHER_COLOURS)])
 
     def has(self, table, column):
         t = getattr(self, table)
@@ -139,7 +113,7 @@ def styles(runs):
     for i, r in enumerate(runs):
         k = seen.get(r.source_term, 0)
         seen[r.source_term] = k + 1
-        out.append({"color": r.colour(i) if k == 0 else OTHER_COLOURS[(i + k) % 6],
+        out.append({"color": r.colour(i) if k == 0 else OTHER_COLOURS[(i + k) % len(OTHER_COLOURS)],
                     "linestyle": dashes[k % len(dashes)]})
     return out
 

@@ -42,10 +42,12 @@ import impact_score  # noqa: E402
 
 
 def read_csv(path):
-    """Columns of a CSV file with a header row, as float arrays; None when absent or empty."""
+    """Columns of a CSV file with a header row, as float arrays in the file's order; None when
+    absent or empty. Rows that do not parse (the last line of a run still being written, or of
+    one killed while writing) are skipped. tools/plot_run.py reads with this too."""
     if not os.path.isfile(path):
         return None
-    with open(path, newline="") as f:
+    with open(path, newline="", encoding="utf-8", errors="replace") as f:
         rows = list(csv.reader(f))
     if len(rows) < 1:
         return None
@@ -53,13 +55,13 @@ def read_csv(path):
     data = []
     for r in rows[1:]:
         if len(r) != len(header):
-            continue  # a truncated last line of a run still being written
+            continue
         try:
             data.append([float(x) for x in r])
         except ValueError:
             continue
     arr = np.array(data, dtype=float).reshape(-1, len(header))
-    return {h: arr[:, i] for i, h in enumerate(header)} | {"__columns__": header}
+    return {h: arr[:, i] for i, h in enumerate(header)}
 
 
 VTK_TYPES = {"Float64": "<f8", "Float32": "<f4", "UInt8": "u1", "Int64": "<i8", "Int32": "<i4",
@@ -119,7 +121,7 @@ class Variant:
             d = read_csv(os.path.join(path, fname))
             if d is None:
                 continue
-            for col in d["__columns__"][1:]:
+            for col in list(d)[1:]:
                 self.series[col] = (kind, d["time"], d[col])
         self.snapshots = read_pvd(os.path.join(path, "particles.pvd"))
 
@@ -145,30 +147,16 @@ def load_study(d):
     return config.get("name", "run"), config, [Variant(name, d)], run.get("case_file", "")
 
 
-def resolve_reference(ref, case_file):
-    f = ref.get("resolved_file") or ""
-    if f and os.path.isfile(f):
-        return f
-    name = ref.get("file", "")
-    case_dir = os.path.dirname(os.path.abspath(case_file)) if case_file else os.getcwd()
-    for base in [case_dir, os.path.join(case_dir, "..", "..", "shared", "reference"),
-                 os.path.join(case_dir, "..", "shared", "reference")] + \
-            os.environ.get("ISPH_REFERENCE_PATH", "").split(":"):
-        p = os.path.join(base, name)
-        if base and os.path.isfile(p):
-            return p
-    return None
-
-
-def load_reference(ref, case_file):
-    """(t, value) in report units, sorted by time, or an error string."""
-    path = resolve_reference(ref, case_file)
-    if path is None:
+def load_reference(ref):
+    """(t, value) in report units, sorted by time, or an error string. The file is the one the
+    case reader found (resolved_file in run.json, see io/case_reader.cpp)."""
+    path = ref.get("resolved_file") or ""
+    if not os.path.isfile(path):
         return f"file not found: {ref.get('file')}"
     d = read_csv(path)
     if d is None:
         return f"unreadable: {path}"
-    cols = d["__columns__"]
+    cols = list(d)
 
     def column(c):
         c = str(c)
@@ -203,15 +191,14 @@ class Units:
                       "elevation": report.get("elevation_label", "eta (m)")}
 
 
+# One colour per source term, and a cycle for the other variants (tools/plot_run.py too).
 COLOURS = {"density": "tab:red", "divergence": "tab:blue", "mixed": "tab:green"}
+OTHER_COLOURS = ["tab:olive", "tab:purple", "tab:brown", "tab:pink", "tab:cyan", "tab:orange",
+                 "tab:gray"]
 
 
 def colour_of(v, i):
-    if v.name in COLOURS:
-        return COLOURS[v.name]
-    cycle = ["tab:olive", "tab:purple", "tab:brown", "tab:pink", "tab:cyan", "tab:orange",
-             "tab:gray"]
-    return cycle[i % len(cycle)]
+    return COLOURS.get(v.name, OTHER_COLOURS[i % len(OTHER_COLOURS)])
 
 
 def peak(t, v, window=None):
@@ -522,16 +509,21 @@ def html_table(header, rows):
     return f"<table><tr>{h}</tr>{b}</table>"
 
 
-def main():
-    if len(sys.argv) != 2:
-        sys.exit(__doc__)
-    d = sys.argv[1]
-    title, config, variants, case_file = load_study(d)
-    report_cfg = config.get("report", {})
-    units = Units(report_cfg)
-    dx = float(config.get("particles", {}).get("spacing", 0.01))
-    rep = Report(d)
+def load_references(config):
+    """{probe: [(reference, (t, value) or an error string)]} in the case's order, and a note
+    for each reference that cannot be read."""
+    refs, notes = {}, []
+    for r in config.get("reference", []):
+        data = load_reference(r)
+        if isinstance(data, str):
+            notes.append(f"reference '{r['name']}' ({r['probe']}): {data}")
+        refs.setdefault(r["probe"], []).append((r, data))
+    return refs, notes
 
+
+def series_names(config, variants):
+    """{series: kind}, and the series in the case's order (probes, force gauges, wave gauges)
+    followed by any the case does not name."""
     kinds = {}
     for v in variants:
         for name, (kind, _, _) in v.series.items():
@@ -539,30 +531,10 @@ def main():
     order = [p["name"] for p in config.get("probe", [])] + \
             [g["name"] for g in config.get("force_gauge", [])] + \
             [g["name"] for g in config.get("wave_gauge", [])]
-    names = [n for n in order if n in kinds] + [n for n in kinds if n not in order]
+    return kinds, [n for n in order if n in kinds] + [n for n in kinds if n not in order]
 
-    refs, notes = {}, []
-    for r in config.get("reference", []):
-        data = load_reference(r, case_file)
-        if isinstance(data, str):
-            notes.append(f"reference '{r['name']}' ({r['probe']}): {data}")
-        refs.setdefault(r["probe"], []).append((r, data))
 
-    for kind in ("pressure", "force", "elevation"):
-        plot_series(rep, variants, units, refs, kind, [n for n in names if kinds[n] == kind])
-    plot_errors(rep, variants, units)
-    rows = variant_rows(variants, units, names)
-    for v in variants:
-        if v.error:
-            notes.append(f"{v.name} failed: {v.error}")
-    plot_theta(rep, variants, units, rows)
-    try:
-        plot_snapshots(rep, variants, units, report_cfg, dx)
-        plot_error_maps(rep, variants, units, dx)
-    except Exception as e:  # a broken snapshot must not cost the rest of the report
-        notes.append(f"snapshots: {type(e).__name__}: {e}")
-
-    # Summary table.
+def summary_table(rows, names):
     header = ["variant", "status", "t end (s)", "steps", "wall-clock (s)", "mean PPE it.",
               "mean E_den", "max E_den", "mean E_div", "max E_div", "escaped"]
     for n in names:
@@ -575,10 +547,14 @@ def main():
         for _, p, tp in r["peaks"]:
             row += [fmt(p), fmt(tp)]
         table.append(row)
-    window = report_cfg.get("rms_window") or None
-    ref_header = ["variant", "probe", "reference", "window", "RMS error", "peak sim",
-                  "peak ref", "peak error", "peak time error"]
-    ref_rows = []
+    return header, table
+
+
+def reference_table(variants, refs, units, window, notes):
+    """Each variant's error against each reference of its series (compare())."""
+    header = ["variant", "probe", "reference", "window", "RMS error", "peak sim", "peak ref",
+              "peak error", "peak time error"]
+    rows = []
     for v in variants:
         for name, lst in refs.items():
             if name not in v.series:
@@ -595,65 +571,103 @@ def main():
                     notes.append(f"{v.name}: {name} has no time overlap with '{r['name']}' "
                                  "(run too short?)")
                     continue
-                ref_rows.append([v.name, name, r["name"],
-                                 f"[{fmt(c['window'][0], 3)}, {fmt(c['window'][1], 3)}]",
-                                 fmt(c["rms"]), fmt(c["peak_sim"]), fmt(c["peak_ref"]),
-                                 fmt(c["peak_err"]), fmt(c["peak_time_err"])])
+                rows.append([v.name, name, r["name"],
+                             f"[{fmt(c['window'][0], 3)}, {fmt(c['window'][1], 3)}]",
+                             fmt(c["rms"]), fmt(c["peak_sim"]), fmt(c["peak_ref"]),
+                             fmt(c["peak_err"]), fmt(c["peak_time_err"])])
+    return header, rows
 
-    curves = {v.name: {n: (t * units.time, val * units.scale[k])
-                       for n, (k, t, val) in v.series.items()} for v in variants}
-    score_header, score = impact_score.score_rows(
-        curves, {p: [(r["name"], data) for r, data in lst] for p, lst in refs.items()},
-        report_cfg)
-    score_note = (f"RMS of (curve - {report_cfg.get('score_reference')}) on a uniform grid of "
-                  f"step {report_cfg.get('score_step', 0.005)} over each window, both curves "
-                  "interpolated linearly, for every variant and every other reference of the "
-                  "probe; noise: standard deviation of the step-to-step change over the mean "
-                  "(tools/impact_score.py). No curve is filtered in time.")
 
-    units_note = (f"Peaks are maxima over the run in report units ({units.time_label}; "
-                  + ", ".join(f"{k}: {units.label[k]}" for k in units.label) + ").")
-    md = [f"# {title}: source-term study", "", units_note, "", markdown_table(header, table), ""]
-    if ref_rows:
-        md += ["## Error against reference data", "",
-               "RMS of (simulation - reference) on the reference's times inside the window "
-               "(the case's rms_window cut to where both curves have data); peak errors are simulation minus reference, peaks taken inside the window.", "",
-               markdown_table(ref_header, ref_rows), ""]
-    if score:
-        md += ["## Impact score", "", score_note, "", markdown_table(score_header, score), ""]
+REFERENCE_NOTE = ("RMS of (simulation - reference) on the reference's times inside the window "
+                  "(the case's rms_window cut to where both curves have data); peak errors are "
+                  "simulation minus reference, peaks taken inside the window.")
+
+
+def write_markdown(path, title, units_note, tables, notes, figures):
+    """tables: (heading, note, header, rows) for each table after the summary."""
+    (_, _, header, rows), *others = tables
+    md = [f"# {title}: source-term study", "", units_note, "", markdown_table(header, rows), ""]
+    for heading, note, header, rows in others:
+        md += [f"## {heading}", "", note, "", markdown_table(header, rows), ""]
     if notes:
         md += ["## Notes", ""] + [f"- {n}" for n in notes] + [""]
-    md += ["## Plots", ""] + [f"- {t}: plots/{os.path.basename(p)}" for t, p, _ in rep.figures]
-    with open(os.path.join(d, "summary.md"), "w") as f:
+    md += ["## Plots", ""] + [f"- {t}: plots/{os.path.basename(p)}" for t, p, _ in figures]
+    with open(path, "w") as f:
         f.write("\n".join(md) + "\n")
 
+
+def write_html(path, title, intro, tables, notes, figures):
+    (_, _, header, rows), *others = tables
     parts = [f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{html.escape(title)}"
              "</title><style>body{font-family:sans-serif;margin:2em;max-width:1400px}"
              "table{border-collapse:collapse;font-size:12px;margin:1em 0}"
              "td,th{border:1px solid #bbb;padding:3px 6px;text-align:right}"
              "th{background:#eee}img{max-width:100%}figure{margin:2em 0}"
              "figcaption{color:#444;font-size:13px}</style></head><body>",
-             f"<h1>{html.escape(title)}: source-term study</h1>",
-             f"<p>Folder: {html.escape(os.path.abspath(d))}. Case file: "
-             f"{html.escape(case_file)}.</p>",
-             f"<p>{html.escape(units_note)}</p>", html_table(header, table)]
-    if ref_rows:
-        parts += ["<h2>Error against reference data</h2><p>RMS of (simulation - reference) on "
-                  "the reference's times inside the window; peak errors are simulation minus "
-                  "reference, peaks taken inside the window.</p>", html_table(ref_header, ref_rows)]
-    if score:
-        parts += ["<h2>Impact score</h2><p>" + html.escape(score_note) + "</p>",
-                  html_table(score_header, score)]
+             f"<h1>{html.escape(title)}: source-term study</h1>"] + \
+        [f"<p>{html.escape(p)}</p>" for p in intro] + [html_table(header, rows)]
+    for heading, note, header, rows in others:
+        parts += [f"<h2>{html.escape(heading)}</h2><p>{html.escape(note)}</p>",
+                  html_table(header, rows)]
     if notes:
         parts += ["<h2>Notes</h2><ul>"] + [f"<li>{html.escape(n)}</li>" for n in notes] + ["</ul>"]
-    for t, p, caption in rep.figures:
+    for t, p, caption in figures:
         with open(p, "rb") as f:
             b64 = base64.b64encode(f.read()).decode("ascii")
         parts.append(f"<figure><h2>{html.escape(t)}</h2><img src='data:image/png;base64,{b64}'>"
                      f"<figcaption>{html.escape(caption)}</figcaption></figure>")
     parts.append("</body></html>")
-    with open(os.path.join(d, "report.html"), "w") as f:
+    with open(path, "w") as f:
         f.write("\n".join(parts))
+
+
+def main():
+    if len(sys.argv) != 2:
+        sys.exit(__doc__)
+    d = sys.argv[1]
+    title, config, variants, case_file = load_study(d)
+    report_cfg = config.get("report", {})
+    units = Units(report_cfg)
+    dx = float(config.get("particles", {}).get("spacing", 0.01))
+    rep = Report(d)
+    kinds, names = series_names(config, variants)
+    refs, notes = load_references(config)
+
+    for kind in ("pressure", "force", "elevation"):
+        plot_series(rep, variants, units, refs, kind, [n for n in names if kinds[n] == kind])
+    plot_errors(rep, variants, units)
+    rows = variant_rows(variants, units, names)
+    notes += [f"{v.name} failed: {v.error}" for v in variants if v.error]
+    plot_theta(rep, variants, units, rows)
+    try:
+        plot_snapshots(rep, variants, units, report_cfg, dx)
+        plot_error_maps(rep, variants, units, dx)
+    except Exception as e:  # a broken snapshot must not cost the rest of the report
+        notes.append(f"snapshots: {type(e).__name__}: {e}")
+
+    tables = [(None, None, *summary_table(rows, names))]
+    ref_header, ref_rows = reference_table(variants, refs, units,
+                                           report_cfg.get("rms_window") or None, notes)
+    if ref_rows:
+        tables.append(("Error against reference data", REFERENCE_NOTE, ref_header, ref_rows))
+    curves = {v.name: {n: (t * units.time, val * units.scale[k])
+                       for n, (k, t, val) in v.series.items()} for v in variants}
+    score_header, score = impact_score.score_rows(
+        curves, {p: [(r["name"], data) for r, data in lst] for p, lst in refs.items()},
+        report_cfg)
+    if score:
+        tables.append(("Impact score",
+                       f"RMS of (curve - {report_cfg.get('score_reference')}) on a uniform grid "
+                       f"of step {report_cfg.get('score_step', 0.005)} over each window, both "
+                       "curves interpolated linearly, for every variant and every other "
+                       "reference of the probe; noise: standard deviation of the step-to-step "
+                       "change over the mean (tools/impact_score.py). No curve is filtered in "
+                       "time.", score_header, score))
+    units_note = (f"Peaks are maxima over the run in report units ({units.time_label}; "
+                  + ", ".join(f"{k}: {units.label[k]}" for k in units.label) + ").")
+    write_markdown(os.path.join(d, "summary.md"), title, units_note, tables, notes, rep.figures)
+    intro = [f"Folder: {os.path.abspath(d)}. Case file: {case_file}.", units_note]
+    write_html(os.path.join(d, "report.html"), title, intro, tables, notes, rep.figures)
     print(f"study_report: {os.path.join(d, 'report.html')} ({len(rep.figures)} plots), "
           f"{os.path.join(d, 'summary.md')}")
     for n in notes:
