@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "isph/cases/builder.hpp"
+#include "isph/neighbours/cell_grid.hpp"
 #include "isph/neighbours/neighbour_list.hpp"
 #include "test_support.hpp"
 
@@ -153,6 +154,32 @@ TEST(NeighbourList, BuiltCaseWithWallsAndDummiesEqualsBruteForce) {
       }
   EXPECT_EQ(wall_rows_with_dummies, static_cast<long>(p.n_wall));
   expect_thread_independent(p.position, p.active, p.n_rows(), radius);
+}
+
+// The grid over 0 <= x <= 1, 0 <= y <= 0.5 with cells of 0.25: 5 x 3 cells (the box's upper
+// edges fall in a last cell of their own), the inactive point far away ignored. Each point
+// lies in the cell its coordinates give, and a cell's adjacent cells are the ones at most one
+// step away in each direction.
+TEST(CellGrid, CellsAndTheirNeighboursFollowTheCoordinates) {
+  const std::vector<Vec2> x{{0.0, 0.0}, {1.0, 0.5}, {0.3, 0.2}, {0.6, 0.45}, {50.0, 50.0}};
+  const std::vector<std::uint8_t> active{1, 1, 1, 1, 0};
+  const isph::CellGrid grid(x, active, 0.25);
+  ASSERT_EQ(grid.size(), 15u);
+  EXPECT_EQ(grid.cell_of(x[0]), 0);
+  EXPECT_EQ(grid.cell_of(x[1]), 2 * 5 + 4);
+  EXPECT_EQ(grid.cell_of(x[2]), 0 * 5 + 1);
+  EXPECT_EQ(grid.cell_of(x[3]), 1 * 5 + 2);
+  std::vector<int> around;
+  grid.for_each_adjacent(0, [&](int c) { around.push_back(c); });
+  EXPECT_EQ(around, (std::vector<int>{0, 1, 5, 6}));
+  around.clear();
+  grid.for_each_adjacent(1 * 5 + 2, [&](int c) { around.push_back(c); });
+  EXPECT_EQ(around, (std::vector<int>{1, 2, 3, 6, 7, 8, 11, 12, 13}));
+  // The memory order: row by row from the origin, cells of 1/inv_size.
+  EXPECT_LT(isph::cell_order({0.9, 0.1}, {0.0, 0.0}, 4.0),
+            isph::cell_order({0.1, 0.3}, {0.0, 0.0}, 4.0));
+  EXPECT_EQ(isph::cell_order({0.3, 0.3}, {0.0, 0.0}, 4.0),
+            isph::cell_order({0.4, 0.45}, {0.0, 0.0}, 4.0));
 }
 
 TEST(NeighbourCache, RebuildsOnlyWhenAParticleMovedMoreThanHalfTheSkin) {

@@ -1,8 +1,8 @@
 #include "isph/neighbours/neighbour_list.hpp"
 
 #include <algorithm>
-#include <cmath>
-#include <limits>
+
+#include "isph/neighbours/cell_grid.hpp"
 
 namespace isph {
 
@@ -10,29 +10,15 @@ void NeighbourList::build(std::span<const Vec2> position, std::span<const std::u
                           std::size_t n_rows, double radius) {
   radius_ = radius;
   const std::size_t n = position.size();
-  double xmin = std::numeric_limits<double>::max(), ymin = xmin;
-  double xmax = -xmin, ymax = -xmin;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!active[i]) continue;
-    xmin = std::min(xmin, position[i].x);
-    xmax = std::max(xmax, position[i].x);
-    ymin = std::min(ymin, position[i].y);
-    ymax = std::max(ymax, position[i].y);
-  }
-  if (xmin > xmax) xmin = xmax = ymin = ymax = 0.0;
-  const double inv = 1.0 / radius;
-  const int nx = static_cast<int>(std::floor((xmax - xmin) * inv)) + 1;
-  const int ny = static_cast<int>(std::floor((ymax - ymin) * inv)) + 1;
-  const std::size_t n_cells = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
+  const CellGrid grid(position, active, radius);
+  const std::size_t n_cells = grid.size();
 
   // Counting sort of particles into cells (stable, so the order is deterministic).
   particle_cell_.assign(n, -1);
   cell_start_.assign(n_cells + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
     if (!active[i]) continue;
-    const int cx = std::min(nx - 1, static_cast<int>((position[i].x - xmin) * inv));
-    const int cy = std::min(ny - 1, static_cast<int>((position[i].y - ymin) * inv));
-    const int c = cy * nx + cx;
+    const int c = grid.cell_of(position[i]);
     particle_cell_[i] = c;
     ++cell_start_[c + 1];
   }
@@ -47,16 +33,13 @@ void NeighbourList::build(std::span<const Vec2> position, std::span<const std::u
   auto for_each_candidate = [&](std::size_t a, auto&& visit) {
     const int c = particle_cell_[a];
     if (c < 0) return;
-    const int cx = c % nx, cy = c / nx;
     const Vec2 pa = position[a];
-    for (int y = std::max(0, cy - 1); y <= std::min(ny - 1, cy + 1); ++y)
-      for (int x = std::max(0, cx - 1); x <= std::min(nx - 1, cx + 1); ++x) {
-        const int cell = y * nx + x;
-        for (int k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
-          const int b = cell_particles_[k];
-          if (norm2(pa - position[b]) < r2max) visit(b);
-        }
+    grid.for_each_adjacent(c, [&](int cell) {
+      for (int k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
+        const int b = cell_particles_[k];
+        if (norm2(pa - position[b]) < r2max) visit(b);
       }
+    });
   };
 
   // Two passes (count, then fill) keep the build parallel and the result independent of

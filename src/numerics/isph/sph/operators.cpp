@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstdint>
 
+#include "isph/sph/support_moment.hpp"
+
 namespace isph {
 
 void velocity_divergence(const KernelPairs& pairs, SphFields f, std::span<const Vec2> velocity,
@@ -55,23 +57,11 @@ void pressure_gradient(const KernelPairs& pairs, SphFields f, std::span<const do
 
 namespace {
 
-// M = sum_b (m_b/rho_b) (r_b - r_a) (x) grad_a W_ab = -sum_b V_b F_ab r_ab (x) r_ab (symmetric):
-// the identity in a full 2D support. Its trace is the position divergence.
-struct SupportMoment {
-  double xx = 0.0, xy = 0.0, yy = 0.0;
-  double trace() const { return xx + yy; }
-  double smallest_eigenvalue() const { return 0.5 * (xx + yy - std::hypot(xx - yy, 2.0 * xy)); }
-};
-
 SupportMoment support_moment(const KernelPairs& pairs, SphFields f, std::size_t a) {
   SupportMoment m;
   for (int k = pairs.begin(a); k < pairs.end(a); ++k) {
     const int b = pairs.neighbour(k);
-    const Vec2 r = f.position[a] - f.position[b];
-    const double w = -f.mass[b] / f.density[b] * pairs.factor(k);
-    m.xx += w * r.x * r.x;
-    m.xy += w * r.x * r.y;
-    m.yy += w * r.y * r.y;
+    m.add(-f.mass[b] / f.density[b] * pairs.factor(k), f.position[a] - f.position[b]);
   }
   return m;
 }

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "isph/hypre/solver_choice.hpp"
+#include "isph/neighbours/cell_grid.hpp"
 #include "isph/solver/stabilisers.hpp"
 #include "isph/sph/operators.hpp"
 
@@ -58,15 +59,15 @@ Simulation::Simulation(const Case& c, BuiltCase built)
                               c.smoothing_length());
 
   // The domain: the walls' bounding box with a margin of a few smoothing lengths.
-  domain_lo_ = {std::numeric_limits<double>::max(), std::numeric_limits<double>::max()};
+  domain_lo_ = Vec2::all(std::numeric_limits<double>::max());
   domain_hi_ = -domain_lo_;
   for (Vec2 x : p_.position) {
-    domain_lo_ = {std::min(domain_lo_.x, x.x), std::min(domain_lo_.y, x.y)};
-    domain_hi_ = {std::max(domain_hi_.x, x.x), std::max(domain_hi_.y, x.y)};
+    domain_lo_ = min(domain_lo_, x);
+    domain_hi_ = max(domain_hi_, x);
   }
-  const double margin = 4.0 * c.smoothing_length();
-  domain_lo_ -= Vec2{margin, margin};
-  domain_hi_ += Vec2{margin, margin};
+  const Vec2 margin = Vec2::all(4.0 * c.smoothing_length());
+  domain_lo_ -= margin;
+  domain_hi_ += margin;
 
   const std::size_t n = p_.size();
   state_.r_old.resize(n);
@@ -148,8 +149,7 @@ void Simulation::restore(SimulationState s) {
     throw std::runtime_error("the saved particle arrays do not all have one entry per particle");
   // Walls and dummies never move, so they must be where the case puts them, bit for bit.
   for (std::size_t a = p_.first_wall(); a < n; ++a)
-    if (q.position[a].x != p_.position[a].x || q.position[a].y != p_.position[a].y ||
-        q.kind[a] != p_.kind[a] || q.owner[a] != p_.owner[a])
+    if (q.position[a] != p_.position[a] || q.kind[a] != p_.kind[a] || q.owner[a] != p_.owner[a])
       throw std::runtime_error(
           fmt::format("the saved {} particle {} is not the case's (the walls differ)",
                       to_string(q.kind[a]), a));
@@ -311,8 +311,7 @@ void Simulation::enforce_walls() {
   for (std::size_t a = 0; a < p_.n_fluid; ++a) {
     if (!p_.active[a]) continue;
     Vec2& x = p_.position[a];
-    bool out = x.x < domain_lo_.x || x.y < domain_lo_.y || x.x > domain_hi_.x ||
-               x.y > domain_hi_.y || !std::isfinite(x.x) || !std::isfinite(x.y);
+    bool out = !in_box(x, domain_lo_, domain_hi_) || !is_finite(x);
     if (!out && !segments_.empty()) {
       const WallSegment& nearest =
           segments_[static_cast<std::size_t>(nearest_segment(segments_, x).index)];
@@ -410,12 +409,8 @@ void Simulation::sort_fluid_by_cell() {
   StageTimer timer(times_.neighbours);
   const double inv = 1.0 / kernel_.support();
   std::vector<std::pair<long long, int>> key(p_.n_fluid);
-  for (std::size_t a = 0; a < p_.n_fluid; ++a) {
-    const Vec2 x = p_.position[a] - domain_lo_;
-    const auto cx = static_cast<long long>(std::floor(x.x * inv));
-    const auto cy = static_cast<long long>(std::floor(x.y * inv));
-    key[a] = {cy * (1LL << 31) + cx, p_.id[a]};
-  }
+  for (std::size_t a = 0; a < p_.n_fluid; ++a)
+    key[a] = {cell_order(p_.position[a], domain_lo_, inv), p_.id[a]};
   std::vector<int> order(p_.n_fluid);
   for (std::size_t a = 0; a < p_.n_fluid; ++a) order[a] = static_cast<int>(a);
   std::sort(order.begin(), order.end(), [&](int i, int j) { return key[i] < key[j]; });
