@@ -12,7 +12,7 @@ struct WallSegment {
   Vec2 tangent;       // unit, a -> b
   Vec2 fluid_normal;  // unit, pointing to the fluid side
   double length = 0.0;
-  int wall = 0;  // index into Case::walls
+  int wall = 0;  // index into the walls given to wall_segments()
 };
 
 std::vector<WallSegment> wall_segments(const std::vector<WallSpec>& walls);
