@@ -1,0 +1,101 @@
+#include "isph/neighbours/neighbour_list.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+
+#include "isph/neighbours/cell_grid.hpp"
+
+namespace isph {
+
+void NeighbourList::build(std::span<const Vec2> position, std::span<const std::uint8_t> active,
+                          std::size_t n_rows, double radius) {
+  radius_ = radius;
+  const std::size_t n = position.size();
+  const CellGrid grid(position, active, radius);
+  const std::size_t n_cells = grid.size();
+
+  // Counting sort of particles into cells (stable, so the order is deterministic).
+  particle_cell_.assign(n, -1);
+  cell_start_.assign(n_cells + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!active[i]) continue;
+    const int c = grid.cell_of(position[i]);
+    particle_cell_[i] = c;
+    ++cell_start_[c + 1];
+  }
+  for (std::size_t c = 0; c < n_cells; ++c) cell_start_[c + 1] += cell_start_[c];
+  cell_particles_.resize(static_cast<std::size_t>(cell_start_[n_cells]));
+  cell_fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i)
+    if (particle_cell_[i] >= 0)
+      cell_particles_[cell_fill_[particle_cell_[i]]++] = static_cast<int>(i);
+
+  const double r2max = radius * radius;
+  auto for_each_candidate = [&](std::size_t a, auto&& visit) {
+    const int c = particle_cell_[a];
+    if (c < 0) return;
+    const Vec2 pa = position[a];
+    grid.for_each_adjacent(c, [&](int cell) {
+      for (int k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
+        const int b = cell_particles_[k];
+        if (norm2(pa - position[b]) < r2max) visit(b);
+      }
+    });
+  };
+
+  // One pass: each thread lists the rows of its contiguous share into its own buffer, then
+  // the buffers are laid end to end in row order, so the result does not depend on the number
+  // of threads.
+  row_count_.resize(n_rows);
+  offsets_.resize(n_rows + 1);
+#pragma omp parallel
+  {
+    const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+#pragma omp single
+    thread_rows_.resize(nt);
+    std::vector<int>& rows = thread_rows_[t];
+    rows.clear();
+    const std::size_t lo = n_rows * t / nt, hi = n_rows * (t + 1) / nt;
+    for (std::size_t a = lo; a < hi; ++a) {
+      const std::size_t start = rows.size();
+      for_each_candidate(a, [&](int b) { rows.push_back(b); });
+      row_count_[a] = static_cast<int>(rows.size() - start);
+    }
+#pragma omp barrier
+#pragma omp single
+    {
+      offsets_[0] = 0;
+      for (std::size_t a = 0; a < n_rows; ++a) offsets_[a + 1] = offsets_[a] + row_count_[a];
+      indices_.resize(static_cast<std::size_t>(offsets_[n_rows]));
+    }
+    std::copy(rows.begin(), rows.end(), indices_.begin() + offsets_[lo]);
+  }
+}
+
+bool NeighbourCache::ensure(std::span<const Vec2> position, std::span<const std::uint8_t> active,
+                            std::size_t n_rows) {
+  if (valid_ && reference_.size() == position.size()) {
+    const double limit2 = 0.25 * skin_ * skin_;
+    bool moved = false;
+    for (std::size_t i = 0; i < position.size() && !moved; ++i)
+      moved = active[i] && norm2(position[i] - reference_[i]) > limit2;
+    if (!moved) return false;
+  }
+  list_.build(position, active, n_rows, support_ + skin_);
+  reference_.assign(position.begin(), position.end());
+  valid_ = true;
+  ++builds_;
+  return true;
+}
+
+void NeighbourCache::restore(std::span<const Vec2> reference, std::span<const std::uint8_t> active,
+                             std::size_t n_rows, long builds) {
+  list_.build(reference, active, n_rows, support_ + skin_);
+  reference_.assign(reference.begin(), reference.end());
+  valid_ = true;
+  builds_ = builds;
+}
+
+}  // namespace isph

@@ -1,0 +1,105 @@
+#include "isph/sph/operators.hpp"
+
+#include <algorithm>
+#include <cstdint>
+
+#include "isph/sph/support_moment.hpp"
+
+namespace isph {
+
+void velocity_divergence(const KernelPairs& pairs, SphFields f, std::span<const Vec2> velocity,
+                         std::span<double> out) {
+  const std::size_t n = std::min(pairs.n_rows(), out.size());
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < n; ++a) {
+    double sum = 0.0;
+    for (int k = pairs.begin(a); k < pairs.end(a); ++k) {
+      const int b = pairs.neighbour(k);
+      sum += f.mass[b] * pairs.factor(k) *
+             dot(velocity[a] - velocity[b], f.position[a] - f.position[b]);
+    }
+    out[a] = f.density[a] > 0.0 ? -sum / f.density[a] : 0.0;
+  }
+}
+
+void viscous_acceleration(const KernelPairs& pairs, SphFields f, std::span<const Vec2> velocity,
+                          double viscosity, double eta2, std::span<Vec2> out) {
+  const std::size_t n = std::min(pairs.n_rows(), out.size());
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < n; ++a) {
+    Vec2 acc;
+    for (int k = pairs.begin(a); k < pairs.end(a); ++k) {
+      const int b = pairs.neighbour(k);
+      const double r2 = norm2(f.position[a] - f.position[b]);
+      const double c = f.mass[b] * 4.0 * viscosity / (f.density[a] + f.density[b]) *
+                       pairs.factor(k) * r2 / (r2 + eta2);
+      acc += c * (velocity[a] - velocity[b]);
+    }
+    out[a] = acc;
+  }
+}
+
+void pressure_gradient(const KernelPairs& pairs, SphFields f, std::span<const double> pressure,
+                       std::span<Vec2> out) {
+  const std::size_t n = std::min(pairs.n_rows(), out.size());
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < n; ++a) {
+    const double pa = pressure[a] / (f.density[a] * f.density[a]);
+    Vec2 g;
+    for (int k = pairs.begin(a); k < pairs.end(a); ++k) {
+      const int b = pairs.neighbour(k);
+      const double pb = pressure[b] / (f.density[b] * f.density[b]);
+      g += (f.mass[b] * (pa + pb) * pairs.factor(k)) * (f.position[a] - f.position[b]);
+    }
+    out[a] = g;
+  }
+}
+
+namespace {
+
+SupportMoment support_moment(const KernelPairs& pairs, SphFields f, std::size_t a) {
+  SupportMoment m;
+  for (int k = pairs.begin(a); k < pairs.end(a); ++k) {
+    const int b = pairs.neighbour(k);
+    m.add(-f.mass[b] / f.density[b] * pairs.factor(k), f.position[a] - f.position[b]);
+  }
+  return m;
+}
+
+}  // namespace
+
+void position_divergence(const KernelPairs& pairs, SphFields f, std::span<double> out) {
+  const std::size_t n = std::min(pairs.n_rows(), out.size());
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < n; ++a) out[a] = support_moment(pairs, f, a).trace();
+}
+
+void renormalise_surface_gradient(const KernelPairs& pairs, SphFields f,
+                                  std::span<const std::uint8_t> surface, std::span<Vec2> grad) {
+  const std::size_t n = std::min<std::size_t>({pairs.n_rows(), surface.size(), grad.size()});
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < n; ++a) {
+    if (!surface[a]) continue;
+    const double filled = support_moment(pairs, f, a).smallest_eigenvalue();
+    grad[a] *= 1.0 / std::clamp(filled, 0.5, 1.0);
+  }
+}
+
+void pressure_laplacian(const KernelPairs& pairs, SphFields f, std::span<const double> pressure,
+                        double eta2, std::span<double> out) {
+  const std::size_t n = std::min(pairs.n_rows(), out.size());
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < n; ++a) {
+    double sum = 0.0;
+    for (int k = pairs.begin(a); k < pairs.end(a); ++k) {
+      const int b = pairs.neighbour(k);
+      if (b == static_cast<int>(a)) continue;
+      sum += laplacian_coefficient(pairs.factor(k), norm2(f.position[a] - f.position[b]), f.mass[b],
+                                   f.density[a], f.density[b], eta2) *
+             (pressure[a] - pressure[b]);
+    }
+    out[a] = sum;
+  }
+}
+
+}  // namespace isph
