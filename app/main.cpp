@@ -55,6 +55,7 @@ int run(const std::string& file, const std::string& out, const std::vector<std::
   options.overwrite = overwrite;
   options.stop = &isph::stop_request();
   options.overrides = sets;
+  options.follow_load = true;
   std::fprintf(stderr, "isph: %s (%s), output in %s\n", c.name.c_str(),
                isph::to_string(c.ppe.source_term).c_str(), out.c_str());
   return finish(isph::run_case(*prepared.simulation, out, options), out);
@@ -71,6 +72,7 @@ int resume(const std::string& dir, const std::vector<std::string>& sets, bool no
   options.snapshots = !no_snapshots;
   options.stop = &isph::stop_request();
   options.overrides = r.overrides;
+  options.follow_load = true;
   options.resume = &r.checkpoint.progress;
   options.checkpoint_slot = r.next_slot;
   std::fprintf(stderr, "isph: resuming %s from %s (t = %.6g s, step %ld)\n", dir.c_str(),

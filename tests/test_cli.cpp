@@ -474,3 +474,26 @@ TEST(Study, RunsTheThreeSourceTermsAndRecordsThem) {
 }
 
 }  // namespace
+
+// Without OMP_NUM_THREADS a small case runs on one thread whatever the cores
+// (isph/io/threads.hpp); OMP_NUM_THREADS is obeyed as given.
+TEST(Threads, FollowTheWorkUnlessSet) {
+  TempDir tmp;
+  const std::string file = (fs::path(ISPH_SOURCE_DIR) / "cases" / "hydrostatic.toml").string();
+  const auto run_json = [&](const std::string& env, const std::string& name) {
+    const fs::path out = tmp / name;
+    const CommandResult r = isph::test::run_command(
+        env + " " + isph::test::shell_quote(ISPH_BINARY) + " run " + isph::test::shell_quote(file) +
+            " --out " + isph::test::shell_quote(out.string()) +
+            " --no-snapshots --set time.max_steps=2",
+        tmp.path());
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return read_text(out / "run.json");
+  };
+  const std::string chosen = run_json("env -u OMP_NUM_THREADS", "chosen");
+  EXPECT_TRUE(std::regex_search(chosen, std::regex(R"("threads"\s*:\s*1\b)"))) << chosen;
+  EXPECT_TRUE(std::regex_search(chosen, std::regex(R"("threads_follow_load"\s*:\s*true)")));
+  const std::string given = run_json("env OMP_NUM_THREADS=2", "given");
+  EXPECT_TRUE(std::regex_search(given, std::regex(R"("threads"\s*:\s*2\b)"))) << given;
+  EXPECT_TRUE(std::regex_search(given, std::regex(R"("threads_follow_load"\s*:\s*false)")));
+}

@@ -4,12 +4,17 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "isph/io/case_reader.hpp"
 #include "isph/io/preflight.hpp"
+#include "isph/io/threads.hpp"
 
 namespace {
 
@@ -90,3 +95,49 @@ TEST(ResourceEstimate, FormatsBytes) {
 }
 
 }  // namespace
+
+// The thread count of a run without OMP_NUM_THREADS (isph/io/threads.hpp): one per free core,
+// none for fewer than kParticlesPerThread particles each, always at least one.
+TEST(ThreadChoice, FollowsTheParticlesAndTheFreeCores) {
+  const long n = isph::kParticlesPerThread;
+  EXPECT_EQ(isph::choose_threads(1378, 2, 0.0), 1);       // the hydrostatic tank, idle
+  EXPECT_EQ(isph::choose_threads(2 * n - 1, 2, 0.0), 1);  // not enough for two
+  EXPECT_EQ(isph::choose_threads(2 * n, 2, 0.0), 2);      // enough, idle: every core
+  EXPECT_EQ(isph::choose_threads(100 * n, 2, 0.0), 2);    // never more than the cores
+  EXPECT_EQ(isph::choose_threads(100 * n, 2, 0.4), 2);    // a job now and then is no job
+  EXPECT_EQ(isph::choose_threads(100 * n, 2, 0.6), 1);    // one busy core
+  EXPECT_EQ(isph::choose_threads(100 * n, 2, 5.0), 1);    // more jobs than cores
+  EXPECT_EQ(isph::choose_threads(100 * n, 8, 3.0), 5);    // the free cores
+  EXPECT_EQ(isph::choose_threads(3 * n, 8, 0.0), 3);      // the work
+}
+
+// This process's own threads are not counted as other jobs: two busy loops here leave the count
+// where it was without them, give or take one job of the machine's, which come and go (counted,
+// they would add two).
+TEST(ThreadChoice, OwnThreadsAreNotOtherJobs) {
+  ASSERT_GE(isph::other_runnable_tasks(), 0) << "/proc/loadavg unreadable";
+  const auto median_of_51 = [] {  // 51 samples 0.2 ms apart
+    std::vector<int> n;
+    for (int i = 0; i < 51; ++i) {
+      n.push_back(isph::other_runnable_tasks());
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    std::nth_element(n.begin(), n.begin() + 25, n.end());
+    return n[25];
+  };
+  std::atomic<bool> stop{false};
+  std::atomic<int> started{0};
+  std::vector<std::thread> spinners;
+  for (int k = 0; k < 2; ++k)
+    spinners.emplace_back([&] {
+      ++started;
+      while (!stop.load()) {
+      }
+    });
+  while (started.load() < 2) std::this_thread::yield();
+  const int with_spinners = median_of_51();
+  stop = true;
+  for (auto& t : spinners) t.join();
+  const int alone = median_of_51();
+  EXPECT_LE(with_spinners, alone + 1) << "alone " << alone;
+}

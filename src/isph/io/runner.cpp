@@ -8,10 +8,12 @@
 #include <cstdio>
 #include <ctime>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "isph/io/case_reader.hpp"
 #include "isph/io/output_folder.hpp"
+#include "isph/io/threads.hpp"
 #include "isph/io/writers.hpp"
 #include "isph/solver/simulation.hpp"
 
@@ -68,6 +70,7 @@ std::string run_json(const Simulation& sim, const char* status, const RunSummary
   root.insert("simulated_time", s.simulated_time);
   root.insert("wall_clock_seconds", s.wall_seconds);
   root.insert("threads", threads);
+  root.insert("threads_follow_load", s.threads_follow_load);
   root.insert("linear_solver", sim.solver_name());
   root.insert("neighbour_builds", static_cast<int64_t>(sim.neighbour_builds()));
   // The six original keys keep their sums (density_and_free_surface includes the source term,
@@ -203,6 +206,12 @@ RunSummary run_case(Simulation& sim, const std::filesystem::path& out, const Run
     checkpoint_step = sim.step_count();
   };
   auto last_progress = Clock::now();
+  std::optional<ThreadGovernor> governor;
+  if (options.follow_load) {
+    const Particles& p = sim.particles();
+    governor.emplace(static_cast<long>(p.n_fluid + p.n_wall + p.n_dummy));
+    summary.threads_follow_load = governor->automatic();
+  }
   while (summary.status == RunStatus::completed && sim.time() < end * (1.0 - 1e-12) &&
          (c.time.max_steps < 0 || sim.step_count() < c.time.max_steps)) {
     if (options.stop && options.stop->load() != 0) {
@@ -210,6 +219,7 @@ RunSummary run_case(Simulation& sim, const std::filesystem::path& out, const Run
       summary.stop_signal = options.stop->load();
       break;
     }
+    if (governor) governor->between_steps();
     try {
       sim.step();
     } catch (const SimulationError& e) {

@@ -26,6 +26,9 @@ struct RunOptions {
   // checkpoint file to write next (an index into kCheckpointFiles: not the one resumed from).
   const RunProgress* resume = nullptr;
   int checkpoint_slot = 0;
+  // Unless OMP_NUM_THREADS is set: the thread count follows the particles and the other jobs
+  // on the machine, re-chosen between steps (isph/io/threads.hpp). The CLI sets it.
+  bool follow_load = false;
 };
 
 // How a run ended; the word run.json records in "status" ("running" while it goes on).
@@ -41,6 +44,7 @@ struct RunSummary {
   double wall_seconds = 0.0;
   std::vector<std::string> overrides;  // as given (RunOptions)
   long resumed_at_step = -1;           // the checkpoint's step when resumed
+  bool threads_follow_load = false;    // RunOptions::follow_load, without OMP_NUM_THREADS
 };
 
 // Runs `sim`, a freshly built case (prepare_case), writing into `out`. Refuses, with an
