@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Whole-run scaling of isph: the Lee (2011) dam break scaled to ~1e4, 1e5, 1e6 fluid particles
 # (the column is 0.4 m x 0.8 m, so dx = sqrt(0.32 / N)), a fixed number of steps, no
-# snapshots. For each size and thread count it prints particle-steps per second, the time
-# per particle-step, the split over the stages of the step (run.json "stage_seconds"), the
-# PPE iterations, the peak memory per particle (/usr/bin/time -v) and the thread speed-up.
+# snapshots. For each size and thread count it prints the wall-clock, particle-steps per
+# second, the time per particle-step, the peak memory (/usr/bin/time -v "Maximum resident set
+# size") and kB per particle, the split over the stages of the step (run.json
+# "stage_seconds"), the PPE iterations and the thread speed-up.
 #
 # Usage: bench/run_scaling.sh [-b BUILD_DIR] [-o OUT_DIR] [-n "1e4 1e5 1e6"] [-k STEPS]
 #                             [-t "1 2"] [-r REPEATS] [-m] [-- extra isph run arguments]
@@ -32,7 +33,7 @@ while getopts "b:o:n:k:t:r:mh" opt; do
     t) threads="$OPTARG" ;;
     r) repeats="$OPTARG" ;;
     m) match_ranks=1 ;;
-    h) sed -n '2,16p' "$0"; exit 0 ;;
+    h) sed -n '2,18p' "$0"; exit 0 ;;
     *) exit 2 ;;
   esac
 done
@@ -129,6 +130,17 @@ for r in ok:
     key = (r["size"], r["threads"])
     if key not in best or step_seconds(r) < step_seconds(best[key]):
         best[key] = r
+print()
+print("Cost per particle-step (wall s: the whole process; us/particle-step: step time / (fluid x steps);")
+print("kB/particle: peak RSS / all particles, fluid, wall and dummy):")
+print()
+print("| fluid particles | all particles | threads | steps | wall s | step s | us / particle-step | peak RSS MB | kB / particle | core share |")
+print("|---|---|---|---|---|---|---|---|---|---|")
+for (n, t), r in sorted(best.items(), key=lambda kv: (float(kv[0][0]), kv[0][1])):
+    s = step_seconds(r)
+    print(f"| {r['fluid']} | {r['total']} | {t} | {r['steps']} | {r['elapsed_s']:.1f} | {s:.2f} | "
+          f"{1e6 * s / (r['fluid'] * r['steps']):.2f} | {r['rss_kb'] / 1024:.0f} | {r['rss_kb'] / r['total']:.2f} | "
+          f"{r['cpu_s'] / max(1e-9, r['elapsed_s']) / t:.2f} |")
 print()
 print("| N (fluid) | particles | threads | steps | step s | particle-steps/s | us/particle-step | PPE unknowns | PPE iters (mean/max) | peak RSS MB | B/particle | core share | solver |")
 print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
