@@ -66,7 +66,7 @@ timed() {  # label run-folder steps-function command...
   cpu="$(tail -1 "$dir/cpu" | awk '{print $1 + $2}')"
   steps="$("$steps_of" "$dir")"
   echo "$label $(echo "$t1 - $t0" | bc) $cpu $steps" >> "$results"
-  echo "#   $label: $(echo "$t1 - $t0" | bc) s" >&2
+  echo "#   $label: $(printf %.2f "$(echo "$t1 - $t0" | bc)") s" >&2
 }
 
 isph_steps() { /usr/bin/python3 -c 'import json, sys; print(json.load(open(sys.argv[1] + "/o/run.json"))["steps"])' "$1"; }

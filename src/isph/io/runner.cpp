@@ -125,6 +125,13 @@ RunSummary run_case(Simulation& sim, const std::filesystem::path& out, const Run
   RunSummary summary;
   summary.overrides = options.overrides;
   if (resume) summary.resumed_at_step = sim.step_count();
+  // The thread count is chosen before run.json first records it.
+  std::optional<ThreadGovernor> governor;
+  if (options.follow_load) {
+    const Particles& p = sim.particles();
+    governor.emplace(static_cast<long>(p.n_fluid + p.n_wall + p.n_dummy));
+    summary.threads_follow_load = governor->automatic();
+  }
   const std::string started_at = utc_now();
   double output_seconds = 0.0;
   auto timed_output = [&](auto&& f) {
@@ -206,12 +213,6 @@ RunSummary run_case(Simulation& sim, const std::filesystem::path& out, const Run
     checkpoint_step = sim.step_count();
   };
   auto last_progress = Clock::now();
-  std::optional<ThreadGovernor> governor;
-  if (options.follow_load) {
-    const Particles& p = sim.particles();
-    governor.emplace(static_cast<long>(p.n_fluid + p.n_wall + p.n_dummy));
-    summary.threads_follow_load = governor->automatic();
-  }
   while (summary.status == RunStatus::completed && sim.time() < end * (1.0 - 1e-12) &&
          (c.time.max_steps < 0 || sim.step_count() < c.time.max_steps)) {
     if (options.stop && options.stop->load() != 0) {
