@@ -53,7 +53,7 @@ inline int choose_threads(long particles, int cores, double others) {
   return static_cast<int>(std::clamp<long>(std::min<long>(free_cores, by_work), 1, cores));
 }
 
-// Calls choose_threads between steps: the load is sampled at most every 10 ms and the thread
+// Calls choose_threads between steps: the load is sampled at most every 50 ms and the thread
 // count set from the mean of the last 0.5 s of samples. Does nothing when the user set
 // OMP_NUM_THREADS or without OpenMP.
 class ThreadGovernor {
@@ -75,7 +75,7 @@ class ThreadGovernor {
   void between_steps() {
     if (!active_) return;
     const auto now = Clock::now();
-    if (now - last_sample_ >= std::chrono::milliseconds(10)) sample();
+    if (now - last_sample_ >= std::chrono::milliseconds(50)) sample();
     if (now - last_decision_ >= std::chrono::milliseconds(500) && samples_ > 0) decide();
   }
 
