@@ -8,10 +8,12 @@
 #include <cstdio>
 #include <ctime>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "isph/io/case_reader.hpp"
 #include "isph/io/output_folder.hpp"
+#include "isph/io/threads.hpp"
 #include "isph/io/writers.hpp"
 #include "isph/solver/simulation.hpp"
 
@@ -68,6 +70,7 @@ std::string run_json(const CaseFile& c, const Simulation& sim, const char* statu
   root.insert("simulated_time", s.simulated_time);
   root.insert("wall_clock_seconds", s.wall_seconds);
   root.insert("threads", threads);
+  root.insert("threads_follow_load", s.threads_follow_load);
   root.insert("linear_solver", sim.solver_name());
   root.insert("neighbour_builds", static_cast<int64_t>(sim.neighbour_builds()));
   // The six original keys keep their sums (density_and_free_surface includes the source term,
@@ -122,6 +125,13 @@ RunSummary run_case(const CaseFile& c, Simulation& sim, const std::filesystem::p
   RunSummary summary;
   summary.overrides = options.overrides;
   if (resume) summary.resumed_at_step = sim.step_count();
+  // The thread count is chosen before run.json first records it.
+  std::optional<ThreadGovernor> governor;
+  if (options.follow_load) {
+    const Particles& p = sim.particles();
+    governor.emplace(static_cast<long>(p.n_fluid + p.n_wall + p.n_dummy));
+    summary.threads_follow_load = governor->automatic();
+  }
   const std::string started_at = utc_now();
   double output_seconds = 0.0;
   auto timed_output = [&](auto&& f) {
@@ -210,6 +220,7 @@ RunSummary run_case(const CaseFile& c, Simulation& sim, const std::filesystem::p
       summary.stop_signal = options.stop->load();
       break;
     }
+    if (governor) governor->between_steps();
     try {
       sim.step();
     } catch (const SimulationError& e) {
