@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <csignal>
+#include <fstream>
 #include <functional>
 #include <random>
 #include <regex>
@@ -309,6 +310,17 @@ TEST(CleanStop, StudyPassesTheSignalOn) {
 // A second signal ends the run at once, without waiting for the step: in a case whose steps
 // take about half a second (the Lee dam break with 220,000 particles), the second SIGINT,
 // 20 ms after the first, ends the process before the clean stop could write run.json.
+// Whether `sig` waits for delivery to `pid` (the SigPnd and ShdPnd masks of /proc/PID/status).
+bool signal_pending(pid_t pid, int sig) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  const unsigned long long bit = 1ULL << (sig - 1);
+  while (std::getline(status, line))
+    if (line.rfind("SigPnd:", 0) == 0 || line.rfind("ShdPnd:", 0) == 0)
+      if (std::stoull(line.substr(7), nullptr, 16) & bit) return true;
+  return false;
+}
+
 TEST(CleanStop, SecondSignalExitsAtOnce) {
   TempDir tmp;
   const fs::path out = tmp / "out";
@@ -320,7 +332,9 @@ TEST(CleanStop, SecondSignalExitsAtOnce) {
   ASSERT_TRUE(wait_until([&] { return fs::exists(out / "particles.pvd"); }, 60.0));
   std::this_thread::sleep_for(std::chrono::milliseconds(200));  // inside the first step
   kill(pid, SIGINT);
-  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  // Two SIGINTs that are both pending at once are delivered as one: the second is sent once
+  // the process has taken the first (on a loaded machine that can take longer than 20 ms).
+  ASSERT_TRUE(wait_until([&] { return !signal_pending(pid, SIGINT); }, 10.0));
   const auto t0 = Clock::now();
   kill(pid, SIGINT);
   const int status = wait_for(pid, 20.0);
