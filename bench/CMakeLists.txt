@@ -8,3 +8,6 @@ target_link_libraries(isph_bench PRIVATE ${HYPRE_LIBRARY} MPI::MPI_CXX)
 add_executable(hypre_laplacian hypre_laplacian.cpp)
 target_include_directories(hypre_laplacian SYSTEM PRIVATE ${HYPRE_INCLUDE_DIR})
 target_link_libraries(hypre_laplacian PRIVATE ${HYPRE_LIBRARY} MPI::MPI_CXX)
+# Convergence tables of the verification cases (docs/verification.md, bench/verification.sh).
+add_executable(verification_rates verification_rates.cpp)
+target_link_libraries(verification_rates PRIVATE isph_core fmt::fmt)

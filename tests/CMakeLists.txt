@@ -10,6 +10,7 @@ target_link_libraries(isph_test_main PRIVATE isph_core GTest::gtest)
 add_executable(isph_unit_tests
   test_kernel.cpp
   test_neighbours.cpp
+  test_periodic.cpp
   test_operators.cpp
   test_ppe.cpp
   test_amg_reuse.cpp
@@ -28,6 +29,7 @@ add_executable(isph_validation_tests
   test_paper_cases.cpp
   test_defaults.cpp
   test_resume.cpp
+  test_verification.cpp
 )
 foreach(tests isph_unit_tests isph_validation_tests)
   target_link_libraries(${tests} PRIVATE isph_test_main isph_core GTest::gtest)

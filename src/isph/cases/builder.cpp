@@ -7,6 +7,7 @@
 #include <limits>
 #include <optional>
 
+#include "isph/cases/exact_solutions.hpp"
 #include "isph/cases/solitary_wave.hpp"
 #include "isph/kernel/cubic_spline.hpp"
 
@@ -111,6 +112,17 @@ BuiltCase build_case(const Case& c) {
     p.position[i] = fluid[i];
     p.kind[i] = Kind::fluid;
     if (wave) p.velocity[i] = wave->velocity(fluid[i]);
+  }
+  if (c.taylor_green) {  // [domain] is periodic in x and y with a square period (case_reader)
+    const TaylorGreenVortex tg{c.taylor_green->speed,
+                               c.domain.periodic_x[1] - c.domain.periodic_x[0],
+                               c.fluid.viscosity,
+                               c.fluid.rest_density,
+                               {c.domain.periodic_x[0], c.domain.periodic_y[0]}};
+    for (std::size_t i = 0; i < p.n_fluid; ++i) {
+      p.velocity[i] = tg.velocity(fluid[i], 0.0);
+      p.pressure[i] = tg.pressure(fluid[i], 0.0);
+    }
   }
   for (std::size_t i = 0; i < p.n_wall; ++i) {
     const std::size_t k = p.first_wall() + i;

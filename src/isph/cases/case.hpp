@@ -44,8 +44,9 @@ enum class PpeSolver { automatic, eigen, hypre };
 enum class Krylov { bicgstab, gmres };  // the Krylov method around BoomerAMG (hypre only)
 // Which particles are free surface (p = 0), docs/numerics.md §4: rho* < beta rho0 (Shao & Lo
 // 2003), position divergence below a limit (Lee et al. 2008), either, or auto (see
-// PpeParams::surface_criterion()).
-enum class SurfaceCriterion { automatic, density, position_divergence, either };
+// PpeParams::surface_criterion()); none for a flow with no free surface (a domain closed by
+// walls and periods, such as the Taylor-Green vortex or a periodic channel).
+enum class SurfaceCriterion { automatic, density, position_divergence, either, none };
 // The pressure gradient (Eq. 17) on free-surface particles: as it is, or divided by the
 // fraction of the kernel support that is filled (docs/numerics.md §4).
 enum class SurfaceGradient { renormalised, symmetric };
@@ -104,6 +105,14 @@ struct StabilisationParams {
   double wall_guard_distance = 0.25;
 };
 
+// Periodic directions ([domain], docs/case-file.md): [lo, hi] of the period, empty where the
+// direction is not periodic.
+struct DomainParams {
+  std::vector<double> periodic_x;
+  std::vector<double> periodic_y;
+  bool periodic() const { return !periodic_x.empty() || !periodic_y.empty(); }
+};
+
 struct FluidBlock {
   Vec2 min, max;
 };
@@ -146,6 +155,13 @@ struct SolitaryWaveSpec {
   double depth = 0.0;              // d, still-water depth under the wave, m
   double crest_x = 0.0;            // x0, m
   double still_water_level = 0.0;  // y of the still-water surface; defaults to depth (bed at y = 0)
+};
+
+// Initial Taylor-Green vortex on a square period of side L ([domain] periodic in x and y),
+// with x, y measured from the period's lower corner: u = U sin(2 pi x/L) cos(2 pi y/L),
+// v = -U cos(2 pi x/L) sin(2 pi y/L), p = rho0 U^2/4 (cos(4 pi x/L) + cos(4 pi y/L)).
+struct TaylorGreenSpec {
+  double speed = 0.0;  // U, m/s
 };
 
 // A reference curve to compare a probe, force gauge or wave gauge with (read by the report).
@@ -197,6 +213,7 @@ struct Case {
   PpeParams ppe;
   BoundaryParams boundary;
   StabilisationParams stabilisation;
+  DomainParams domain;
   std::vector<FluidBlock> fluid_blocks;
   std::vector<FluidPolygon> fluid_polygons;
   std::vector<WallSpec> walls;
@@ -204,6 +221,7 @@ struct Case {
   std::vector<ForceGaugeSpec> force_gauges;
   std::vector<WaveGaugeSpec> wave_gauges;
   std::optional<SolitaryWaveSpec> solitary_wave;  // [initial.solitary_wave]
+  std::optional<TaylorGreenSpec> taylor_green;    // [initial.taylor_green]
   std::vector<ReferenceSpec> references;
   ReportParams report;
 

@@ -34,7 +34,8 @@ struct NameTable<SurfaceCriterion> {
       Named<SurfaceCriterion>{"auto", SurfaceCriterion::automatic},
       Named<SurfaceCriterion>{"density", SurfaceCriterion::density},
       Named<SurfaceCriterion>{"position_divergence", SurfaceCriterion::position_divergence},
-      Named<SurfaceCriterion>{"either", SurfaceCriterion::either}};
+      Named<SurfaceCriterion>{"either", SurfaceCriterion::either},
+      Named<SurfaceCriterion>{"none", SurfaceCriterion::none}};
 };
 template <>
 struct NameTable<SurfaceGradient> {

@@ -492,6 +492,33 @@ Case read_case(const std::string& path, const std::vector<std::string>& override
         t.in_range("wall_guard_distance", 0.0, 0.5, d.stabilisation.wall_guard_distance);
     t.finish();
   }
+  {
+    TableReader t = top.table("domain");
+    // A period is a whole number of particle spacings (the lattice and a wall along it then
+    // join without a seam) and longer than the neighbour search radius twice over (5 h), so
+    // that one image of each pair is in range.
+    auto period = [&](const std::string& key) {
+      std::vector<double> v = t.numbers(key);
+      if (v.empty()) return v;
+      const std::string name = "domain." + key;
+      if (v.size() != 2 || !(v[1] > v[0]))
+        fail(ctx, name, t.node(key), "must be [lo, hi] with hi > lo");
+      const double cells = (v[1] - v[0]) / c.particles.spacing;
+      if (std::abs(cells - std::round(cells)) > 1e-6 * cells)
+        fail(ctx, name, t.node(key),
+             fmt::format("the period {:.6g} m is not a whole number of particle spacings ({:.6g} "
+                         "m): {:.6g} spacings",
+                         v[1] - v[0], c.particles.spacing, cells));
+      if (v[1] - v[0] < 5.0 * c.smoothing_length())
+        fail(ctx, name, t.node(key),
+             fmt::format("the period {:.6g} m is shorter than 5 h = {:.6g} m", v[1] - v[0],
+                         5.0 * c.smoothing_length()));
+      return v;
+    };
+    c.domain.periodic_x = period("periodic_x");
+    c.domain.periodic_y = period("periodic_y");
+    t.finish();
+  }
   for (auto& t : top.tables("fluid_block")) {
     FluidBlock b{t.vec2("min"), t.vec2("max")};
     if (!(b.max.x > b.min.x && b.max.y > b.min.y))
@@ -571,6 +598,22 @@ Case read_case(const std::string& path, const std::vector<std::string>& override
       c.solitary_wave = w;
       t.finish();
     }
+    TableReader tg = initial.table("taylor_green");
+    if (tg.self()) {
+      TaylorGreenSpec v;
+      v.speed = tg.positive("speed");
+      const auto& px = c.domain.periodic_x;
+      const auto& py = c.domain.periodic_y;
+      if (px.empty() || py.empty() ||
+          std::abs((px[1] - px[0]) - (py[1] - py[0])) > 1e-9 * (px[1] - px[0]))
+        fail(ctx, "initial.taylor_green", tg.self(),
+             "needs a square period: [domain] periodic_x and periodic_y of one length");
+      if (c.solitary_wave)
+        fail(ctx, "initial.taylor_green", tg.self(),
+             "cannot be combined with [initial.solitary_wave]");
+      c.taylor_green = v;
+      tg.finish();
+    }
     initial.finish();
   }
   {
@@ -649,7 +692,11 @@ Case read_case(const std::string& path, const std::vector<std::string>& override
   if (c.fluid_blocks.empty() && c.fluid_polygons.empty())
     fail(ctx, "fluid_block", nullptr,
          "the case defines no fluid ([[fluid_block]] or [[fluid_polygon]])");
-  if (c.walls.empty()) fail(ctx, "wall", nullptr, "the case defines no wall ([[wall]])");
+  // A domain periodic in both directions needs no wall (the Taylor-Green vortex).
+  const bool closed = !c.domain.periodic_x.empty() && !c.domain.periodic_y.empty();
+  if (c.walls.empty() && !closed)
+    fail(ctx, "wall", nullptr,
+         "the case defines no wall ([[wall]]; only a domain periodic in x and y may have none)");
   return c;
 }
 
@@ -737,6 +784,13 @@ toml::table case_to_table(const Case& c, bool resolved_paths) {
                        {"clamp_negative_pressure", c.stabilisation.clamp_negative_pressure},
                        {"wall_guard", c.stabilisation.wall_guard},
                        {"wall_guard_distance", c.stabilisation.wall_guard_distance}});
+  if (c.domain.periodic()) {
+    toml::table domain;
+    for (auto [key, v] : {std::pair{"periodic_x", &c.domain.periodic_x},
+                          std::pair{"periodic_y", &c.domain.periodic_y}})
+      if (!v->empty()) domain.insert(key, toml::array{(*v)[0], (*v)[1]});
+    t.insert("domain", domain);
+  }
   toml::array blocks, polys, walls, probes, gauges;
   for (const auto& b : c.fluid_blocks)
     blocks.push_back(toml::table{{"min", pair(b.min)}, {"max", pair(b.max)}});
@@ -770,6 +824,9 @@ toml::table case_to_table(const Case& c, bool resolved_paths) {
                                                  {"crest_x", w.crest_x},
                                                  {"still_water_level", w.still_water_level}}}});
   }
+  if (c.taylor_green)
+    t.insert("initial",
+             toml::table{{"taylor_green", toml::table{{"speed", c.taylor_green->speed}}}});
   {
     auto nums = [](const std::vector<double>& v) {
       toml::array a;

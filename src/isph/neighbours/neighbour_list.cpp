@@ -7,8 +7,10 @@
 namespace isph {
 
 void NeighbourList::build(std::span<const Vec2> position, std::span<const std::uint8_t> active,
-                          std::size_t n_rows, double radius) {
+                          std::size_t n_rows, double radius, const Periodicity& periodicity) {
   radius_ = radius;
+  periodicity_ = periodicity;
+  const Periodicity& per = periodicity_;
   const std::size_t n = position.size();
   double xmin = std::numeric_limits<double>::max(), ymin = xmin;
   double xmax = -xmin, ymax = -xmin;
@@ -21,8 +23,21 @@ void NeighbourList::build(std::span<const Vec2> position, std::span<const std::u
   }
   if (xmin > xmax) xmin = xmax = ymin = ymax = 0.0;
   const double inv = 1.0 / radius;
-  const int nx = static_cast<int>(std::floor((xmax - xmin) * inv)) + 1;
-  const int ny = static_cast<int>(std::floor((ymax - ymin) * inv)) + 1;
+  int nx = static_cast<int>(std::floor((xmax - xmin) * inv)) + 1;
+  int ny = static_cast<int>(std::floor((ymax - ymin) * inv)) + 1;
+  // A periodic direction has whole cells over its period (each at least the radius wide),
+  // and the cell of a particle is that of its image inside the period.
+  double inv_x = inv, inv_y = inv;
+  if (per.x) {
+    xmin = per.lo.x;
+    nx = std::max(1, static_cast<int>(std::floor(per.length.x * inv)));
+    inv_x = nx / per.length.x;
+  }
+  if (per.y) {
+    ymin = per.lo.y;
+    ny = std::max(1, static_cast<int>(std::floor(per.length.y * inv)));
+    inv_y = ny / per.length.y;
+  }
   const std::size_t n_cells = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
 
   // Counting sort of particles into cells (stable, so the order is deterministic).
@@ -30,8 +45,9 @@ void NeighbourList::build(std::span<const Vec2> position, std::span<const std::u
   cell_start_.assign(n_cells + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
     if (!active[i]) continue;
-    const int cx = std::min(nx - 1, static_cast<int>((position[i].x - xmin) * inv));
-    const int cy = std::min(ny - 1, static_cast<int>((position[i].y - ymin) * inv));
+    const Vec2 x = per.wrap(position[i]);
+    const int cx = std::clamp(static_cast<int>((x.x - xmin) * inv_x), 0, nx - 1);
+    const int cy = std::clamp(static_cast<int>((x.y - ymin) * inv_y), 0, ny - 1);
     const int c = cy * nx + cx;
     particle_cell_[i] = c;
     ++cell_start_[c + 1];
@@ -43,18 +59,31 @@ void NeighbourList::build(std::span<const Vec2> position, std::span<const std::u
     if (particle_cell_[i] >= 0)
       cell_particles_[cell_fill_[particle_cell_[i]]++] = static_cast<int>(i);
 
+  // The cells next to cell c along one direction of m cells, in increasing order: those that
+  // exist, or, periodic, the distinct ones of c - 1, c, c + 1 round the period.
+  auto adjacent = [](int c, int m, bool periodic, int(&out)[3]) {
+    int k = 0;
+    if (!periodic) {
+      for (int i = std::max(0, c - 1); i <= std::min(m - 1, c + 1); ++i) out[k++] = i;
+      return k;
+    }
+    for (int i = 0; i < m; ++i)
+      if (m <= 3 || i == (c + m - 1) % m || i == c || i == (c + 1) % m) out[k++] = i;
+    return k;
+  };
   const double r2max = radius * radius;
   auto for_each_candidate = [&](std::size_t a, auto&& visit) {
     const int c = particle_cell_[a];
     if (c < 0) return;
-    const int cx = c % nx, cy = c / nx;
+    int xs[3], ys[3];
+    const int kx = adjacent(c % nx, nx, per.x, xs), ky = adjacent(c / nx, ny, per.y, ys);
     const Vec2 pa = position[a];
-    for (int y = std::max(0, cy - 1); y <= std::min(ny - 1, cy + 1); ++y)
-      for (int x = std::max(0, cx - 1); x <= std::min(nx - 1, cx + 1); ++x) {
-        const int cell = y * nx + x;
+    for (int iy = 0; iy < ky; ++iy)
+      for (int ix = 0; ix < kx; ++ix) {
+        const int cell = ys[iy] * nx + xs[ix];
         for (int k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
           const int b = cell_particles_[k];
-          if (norm2(pa - position[b]) < r2max) visit(b);
+          if (norm2(per.separation(pa, position[b])) < r2max) visit(b);
         }
       }
   };
@@ -85,10 +114,10 @@ bool NeighbourCache::ensure(std::span<const Vec2> position, std::span<const std:
     const double limit2 = 0.25 * skin_ * skin_;
     bool moved = false;
     for (std::size_t i = 0; i < position.size() && !moved; ++i)
-      moved = active[i] && norm2(position[i] - reference_[i]) > limit2;
+      moved = active[i] && norm2(periodicity_.separation(position[i], reference_[i])) > limit2;
     if (!moved) return false;
   }
-  list_.build(position, active, n_rows, support_ + skin_);
+  list_.build(position, active, n_rows, support_ + skin_, periodicity_);
   reference_.assign(position.begin(), position.end());
   valid_ = true;
   ++builds_;
@@ -97,7 +126,7 @@ bool NeighbourCache::ensure(std::span<const Vec2> position, std::span<const std:
 
 void NeighbourCache::restore(std::span<const Vec2> reference, std::span<const std::uint8_t> active,
                              std::size_t n_rows, long builds) {
-  list_.build(reference, active, n_rows, support_ + skin_);
+  list_.build(reference, active, n_rows, support_ + skin_, periodicity_);
   reference_.assign(reference.begin(), reference.end());
   valid_ = true;
   builds_ = builds;

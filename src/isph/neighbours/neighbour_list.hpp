@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "isph/core/vec2.hpp"
+#include "isph/neighbours/periodicity.hpp"
 
 namespace isph {
 
@@ -12,10 +13,12 @@ namespace isph {
 // Row a (a < n_rows) lists every active particle within `radius` of a, itself included, in a
 // deterministic order. Built with radius = support + skin, one list serves while no particle
 // has moved more than skin/2 since the build (a Verlet list); operators still test r < 2h.
+// With a periodicity, distances are minimum-image ones and the cells wrap round each period
+// (a period must be longer than twice the radius, so that one image of a pair is in range).
 class NeighbourList {
  public:
   void build(std::span<const Vec2> position, std::span<const std::uint8_t> active,
-             std::size_t n_rows, double radius);
+             std::size_t n_rows, double radius, const Periodicity& periodicity = {});
 
   std::span<const int> of(std::size_t a) const {
     return {indices_.data() + offsets_[a], indices_.data() + offsets_[a + 1]};
@@ -23,11 +26,13 @@ class NeighbourList {
   std::size_t n_rows() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
   std::size_t n_entries() const { return indices_.size(); }
   double radius() const { return radius_; }
+  const Periodicity& periodicity() const { return periodicity_; }
   const std::vector<int>& offsets() const { return offsets_; }
   const std::vector<int>& indices() const { return indices_; }
 
  private:
   double radius_ = 0.0;
+  Periodicity periodicity_;
   std::vector<int> offsets_;
   std::vector<int> indices_;
   // Cell-linked list scratch, kept between builds to avoid reallocation.
@@ -41,9 +46,11 @@ class NeighbourList {
 // Keeps a Verlet neighbour list valid for the positions it is asked about.
 class NeighbourCache {
  public:
-  NeighbourCache(double support, double skin) : support_(support), skin_(skin) {}
+  NeighbourCache(double support, double skin, const Periodicity& periodicity = {})
+      : support_(support), skin_(skin), periodicity_(periodicity) {}
 
-  // Rebuilds when any particle moved more than skin/2 from where the list was built.
+  // Rebuilds when any particle moved more than skin/2 from where the list was built (the
+  // minimum-image displacement: a particle wrapped round a period has not moved far).
   // Returns true when it rebuilt.
   bool ensure(std::span<const Vec2> position, std::span<const std::uint8_t> active,
               std::size_t n_rows);
@@ -62,6 +69,7 @@ class NeighbourCache {
  private:
   double support_;
   double skin_;
+  Periodicity periodicity_;
   bool valid_ = false;
   long builds_ = 0;
   std::vector<Vec2> reference_;

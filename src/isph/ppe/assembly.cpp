@@ -44,6 +44,8 @@ int anchor_detached_groups(PpeSystem& sys, std::vector<std::uint8_t>& chained) {
     }
     settled = unchained == 0 || unchained == before;
   }
+  sys.floating_start.assign(1, 0);
+  sys.floating_rows.clear();
   if (unchained == 0) return 0;
 
   // Reverse adjacency: who links to j.
@@ -74,16 +76,42 @@ int anchor_detached_groups(PpeSystem& sys, std::vector<std::uint8_t>& chained) {
   for (int i = 0; i < n; ++i)
     if (chained[static_cast<std::size_t>(i)]) queue.push_back(i);
   propagate();
+  // Each pin chains the rows that depend on it: that group's pressure is fixed only up to a
+  // constant. Its right-hand side is made compatible first (its mean over the group taken
+  // off: exact where the group's rows are symmetric, as between equal masses; otherwise the
+  // remainder lands on the pinned row), so the pin does not become a point source, and the
+  // group is recorded so that its pressure can be gauged after the solve
+  // (zero_floating_minima). A fully periodic domain without free surface is one such group.
+  sys.floating_start.assign(1, 0);
+  sys.floating_rows.clear();
   int anchored = 0;
   for (int i = 0; i < n; ++i) {
     if (chained[i]) continue;
+    chained[i] = 1;
+    queue.push_back(i);
+    const std::size_t first = sys.floating_rows.size();
+    sys.floating_rows.push_back(i);
+    while (!queue.empty()) {  // propagate(), remembering the rows it chains
+      const int j = queue.back();
+      queue.pop_back();
+      for (int k = rstart[j]; k < rstart[j + 1]; ++k)
+        if (!chained[rlist[k]]) {
+          chained[rlist[k]] = 1;
+          queue.push_back(rlist[k]);
+          sys.floating_rows.push_back(rlist[k]);
+        }
+    }
+    double mean = 0.0;
+    for (std::size_t g = first; g < sys.floating_rows.size(); ++g)
+      mean += sys.rhs[sys.floating_rows[g]];
+    mean /= static_cast<double>(sys.floating_rows.size() - first);
+    for (std::size_t g = first; g < sys.floating_rows.size(); ++g)
+      sys.rhs[sys.floating_rows[g]] -= mean;
     // Pin unknown i: its row becomes p_i = 0.
     for (SparseMatrix::InnerIterator it(A, i); it; ++it) it.valueRef() = it.col() == i ? 1.0 : 0.0;
     sys.rhs[i] = 0.0;
     ++anchored;
-    chained[i] = 1;
-    queue.push_back(i);
-    propagate();
+    sys.floating_start.push_back(static_cast<int>(sys.floating_rows.size()));
   }
   return anchored;
 }
@@ -153,8 +181,8 @@ void assemble_ppe(const PpeAssemblyInput& in, PpeSystem& sys) {
          k < pairs.end(static_cast<std::size_t>(a)); ++k) {
       const int b = pairs.neighbour(k);
       if (b == a) continue;
-      const double c = -laplacian_coefficient(pairs.factor(k), norm2(p.position[a] - p.position[b]),
-                                              p.mass[b], rho_a, p.density[b], in.eta2);
+      const double c = -laplacian_coefficient(pairs.factor(k), norm2(pairs.r(k)), p.mass[b], rho_a,
+                                              p.density[b], in.eta2);
       int j = b;  // the particle whose pressure p_b is
       if (p.kind[b] == Kind::dummy) {
         j = p.owner[b];
@@ -228,6 +256,24 @@ void assemble_ppe(const PpeAssemblyInput& in, PpeSystem& sys) {
   outer[n] = w;
   A.resizeNonZeros(w);
   sys.anchored = anchor_detached_groups(sys, chained);
+}
+
+void zero_floating_pins(const PpeSystem& sys, Eigen::VectorXd& x) {
+  for (std::size_t g = 0; g + 1 < sys.floating_start.size(); ++g) {
+    const int first = sys.floating_start[g], last = sys.floating_start[g + 1];
+    const double pin = x[sys.floating_rows[static_cast<std::size_t>(first)]];
+    for (int k = first; k < last; ++k) x[sys.floating_rows[static_cast<std::size_t>(k)]] -= pin;
+  }
+}
+
+void zero_floating_minima(const PpeSystem& sys, Eigen::VectorXd& x) {
+  for (std::size_t g = 0; g + 1 < sys.floating_start.size(); ++g) {
+    const int first = sys.floating_start[g], last = sys.floating_start[g + 1];
+    double lowest = x[sys.floating_rows[static_cast<std::size_t>(first)]];
+    for (int k = first; k < last; ++k)
+      lowest = std::min(lowest, x[sys.floating_rows[static_cast<std::size_t>(k)]]);
+    for (int k = first; k < last; ++k) x[sys.floating_rows[static_cast<std::size_t>(k)]] -= lowest;
+  }
 }
 
 }  // namespace isph

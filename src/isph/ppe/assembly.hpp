@@ -34,6 +34,10 @@ struct PpeSystem {
   bool renumbered = true;        // row_id differs from the previous assembly's
   int free_surface_rows = 0;     // identity rows (p = 0)
   int anchored = 0;              // unknowns pinned to p = 0 to make detached groups solvable
+  // The rows of each anchored group (group g: floating_rows[floating_start[g] ..
+  // floating_start[g + 1])), whose pressure is defined up to a constant.
+  std::vector<int> floating_start;
+  std::vector<int> floating_rows;
   // Row scratch kept between steps (no per-step allocation once sized).
   std::vector<int> previous_row_id;
   std::vector<int> row_start;
@@ -57,8 +61,18 @@ struct PpeAssemblyInput {
 // hydrostatic difference rho0 g.(r_dummy - r_wall) (higher below the wall particle); free-surface
 // neighbours have p = 0. A free-surface particle's row is p_a = 0. Groups of unknowns with no path
 // to a p = 0 condition (the matrix would be singular) are anchored by pinning one unknown of the
-// group to p = 0.
+// group to p = 0, after taking the group's mean off its right-hand side (a compatible system).
 void assemble_ppe(const PpeAssemblyInput& in, PpeSystem& sys);
+
+// Shifts the solution of each anchored group so that its smallest pressure is zero: the gauge
+// of a group with no p = 0 condition (a closed blob, or a periodic domain with no free
+// surface). Non-negative, so clamp_negative_pressure leaves it alone, and the symmetric
+// gradient of Eq. 17 sees no negative pressure (whose pairwise attraction clusters particles:
+// the tensile instability, docs/verification.md).
+void zero_floating_minima(const PpeSystem& sys, Eigen::VectorXd& x);
+// Shifts a start vector of each anchored group so that its pinned unknown is 0, as the
+// solution has it (a warm start that differs by a constant converges slowly).
+void zero_floating_pins(const PpeSystem& sys, Eigen::VectorXd& x);
 
 // Pressure of a dummy particle given its owner's pressure.
 inline double dummy_pressure(DummyPressure mode, double owner_pressure, double rest_density,

@@ -36,6 +36,21 @@ constexpr long kSortInterval = 20;
 
 }  // namespace
 
+Periodicity periodicity_of(const DomainParams& domain) {
+  Periodicity p;
+  if (!domain.periodic_x.empty()) {
+    p.x = true;
+    p.lo.x = domain.periodic_x[0];
+    p.length.x = domain.periodic_x[1] - domain.periodic_x[0];
+  }
+  if (!domain.periodic_y.empty()) {
+    p.y = true;
+    p.lo.y = domain.periodic_y[0];
+    p.length.y = domain.periodic_y[1] - domain.periodic_y[0];
+  }
+  return p;
+}
+
 Simulation::Simulation(const Case& c) : Simulation(c, build_case(c)) {}
 
 Simulation::Simulation(const Case& c, BuiltCase built)
@@ -43,7 +58,8 @@ Simulation::Simulation(const Case& c, BuiltCase built)
       p_(std::move(built.particles)),
       segments_(std::move(built.segments)),
       kernel_(c.smoothing_length()),
-      neighbours_(2.0 * c.smoothing_length(), kSkinOverH * c.smoothing_length()),
+      periodicity_(periodicity_of(c.domain)),
+      neighbours_(2.0 * c.smoothing_length(), kSkinOverH * c.smoothing_length(), periodicity_),
       solver_(make_linear_solver(c.ppe)),
       fluid_dropped_(built.fluid_dropped_near_walls) {
   solver_name_ = solver_->name();
@@ -195,8 +211,9 @@ void Simulation::density_and_free_surface() {
   const double rho0 = case_.fluid.rest_density;
   for (std::size_t d = p_.first_dummy(); d < p_.size(); ++d) p_.density[d] = rho0;
   const SurfaceCriterion rule = case_.ppe.surface_criterion();
-  const bool by_density = rule != SurfaceCriterion::position_divergence;
-  const bool by_divergence = rule != SurfaceCriterion::density;
+  const bool none = rule == SurfaceCriterion::none;
+  const bool by_density = !none && rule != SurfaceCriterion::position_divergence;
+  const bool by_divergence = !none && rule != SurfaceCriterion::density;
   if (by_divergence)
     position_divergence(s.pairs, {p_.position, p_.mass, p_.density},
                         std::span<double>(s.divergence.data(), p_.n_rows()));
@@ -238,8 +255,10 @@ void Simulation::solve_pressure() {
     const int a = ppe_.particle_of[i];
     ppe_x_[i] = p_.free_surface[a] ? 0.0 : p_.pressure[a];
   }
+  zero_floating_pins(ppe_, ppe_x_);
   if (ppe_.renumbered) solver_->numbering_changed();
   const SolveReport r = solver_->solve(ppe_.matrix, ppe_.rhs, ppe_x_);
+  zero_floating_minima(ppe_, ppe_x_);
   diag_.ppe_unknowns = n - ppe_.free_surface_rows;
   diag_.ppe_iterations = r.iterations;
   diag_.ppe_residual = r.residual;
@@ -298,10 +317,13 @@ void Simulation::stabilise() {
                   st.shifting_max_fraction * case_.particles.spacing, state_.acceleration);
 }
 
-// A fluid particle outside the domain box or behind a wall's particle row has left the
-// flow: it is frozen, counted and reported, never silently dropped. With the wall guard on,
-// a particle closer to a wall line than the guard distance is put back to it first.
+// A fluid particle that crossed a periodic side re-enters through the other. A fluid particle
+// outside the domain box or behind a wall's particle row has left the flow: it is frozen,
+// counted and reported, never silently dropped. With the wall guard on, a particle closer to
+// a wall line than the guard distance is put back to it first.
 void Simulation::enforce_walls() {
+  if (periodicity_.any())
+    for (std::size_t a = 0; a < p_.n_fluid; ++a) p_.position[a] = periodicity_.wrap(p_.position[a]);
   long newly = 0, corrected = 0;
   const double behind =
       case_.boundary.wall_offset * case_.boundary.spacing_ratio * case_.particles.spacing;

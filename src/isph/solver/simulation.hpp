@@ -13,6 +13,7 @@
 #include "isph/diagnostics/wave_gauge.hpp"
 #include "isph/kernel/cubic_spline.hpp"
 #include "isph/neighbours/neighbour_list.hpp"
+#include "isph/neighbours/periodicity.hpp"
 #include "isph/ppe/assembly.hpp"
 #include "isph/ppe/linear_solver.hpp"
 #include "isph/sph/kernel_pairs.hpp"
@@ -84,6 +85,9 @@ struct SimulationState {
   long neighbour_builds = 0;
 };
 
+// The periodic directions of a case's [domain].
+Periodicity periodicity_of(const DomainParams& domain);
+
 class Simulation {
  public:
   // Builds the particles of the case.
@@ -110,7 +114,7 @@ class Simulation {
   void apply_pressure();                      // p to particles, clamp, dummies
   void correct();                             // Eqs. 6-8
   void stabilise();                           // optional shifting
-  void enforce_walls();                       // escaped particles, optional guard
+  void enforce_walls();                       // periodic wrap, escaped particles, guard
   void pairs_and_density_at_new_positions();  // Eq. 16 at r_{t+1}, for diagnose and predict
   void diagnose();                            // Eqs. 21-22 and the other measures
   void end_step();
@@ -128,6 +132,7 @@ class Simulation {
   void reset_solver_setup() { solver_->numbering_changed(); }
 
   const Case& config() const { return case_; }
+  const Periodicity& periodicity() const { return periodicity_; }
   const Particles& particles() const { return p_; }
   const std::vector<WallSegment>& segments() const { return segments_; }
   const StepState& step_state() const { return state_; }
@@ -155,6 +160,7 @@ class Simulation {
   Particles p_;
   std::vector<WallSegment> segments_;
   CubicSpline kernel_;
+  Periodicity periodicity_;
   NeighbourCache neighbours_;
   std::unique_ptr<LinearSolver> solver_;
   std::string solver_name_;

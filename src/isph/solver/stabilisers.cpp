@@ -14,7 +14,7 @@ void shift_particles(const NeighbourList& nbr, const CubicSpline& kernel, Partic
     Vec2 grad_c;
     bool near_surface = p.free_surface[a] != 0;
     for (int b : nbr.of(a)) {
-      const Vec2 r_ab = p.position[a] - p.position[b];
+      const Vec2 r_ab = nbr.periodicity().separation(p.position[a], p.position[b]);
       const double r = norm(r_ab);
       if (r >= kernel.support()) continue;
       grad_c += (p.mass[b] / p.density[b]) * kernel.gradient(r_ab, r);

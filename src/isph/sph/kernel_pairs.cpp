@@ -9,12 +9,14 @@ void KernelPairs::build(const NeighbourList& nbr, const CubicSpline& kernel,
                         std::span<double> density) {
   const std::size_t n = nbr.n_rows();
   const double support2 = kernel.support() * kernel.support();
+  const Periodicity& per = nbr.periodicity();
   // Count, then fill: parallel, and the result does not depend on the number of threads.
   row_count_.resize(n);
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
     int count = 0;
-    for (int b : nbr.of(a)) count += norm2(position[a] - position[b]) < support2 ? 1 : 0;
+    for (int b : nbr.of(a))
+      count += norm2(per.separation(position[a], position[b])) < support2 ? 1 : 0;
     row_count_[a] = count;
   }
   offsets_.resize(n + 1);
@@ -22,15 +24,18 @@ void KernelPairs::build(const NeighbourList& nbr, const CubicSpline& kernel,
   for (std::size_t a = 0; a < n; ++a) offsets_[a + 1] = offsets_[a] + row_count_[a];
   neighbour_.resize(static_cast<std::size_t>(offsets_[n]));
   factor_.resize(static_cast<std::size_t>(offsets_[n]));
+  r_.resize(static_cast<std::size_t>(offsets_[n]));
   const bool with_density = !density.empty();
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
     std::size_t k = static_cast<std::size_t>(offsets_[a]);
     double rho = 0.0;
     for (int b : nbr.of(a)) {
-      const double r2 = norm2(position[a] - position[b]);
+      const Vec2 r_ab = per.separation(position[a], position[b]);
+      const double r2 = norm2(r_ab);
       if (!(r2 < support2)) continue;
       neighbour_[k] = b;
+      r_[k] = r_ab;
       if (r2 > 0.0) {
         double w, f;
         kernel.value_and_factor(std::sqrt(r2), w, f);

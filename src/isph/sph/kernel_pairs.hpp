@@ -1,7 +1,9 @@
 #pragma once
 // The neighbour pairs of one set of positions that lie inside the kernel support, each with
-// its kernel gradient factor F_ab = (dW/dr)/r, so that grad_a W_ab = F_ab r_ab. Every operator
-// at those positions reads the kernel from here instead of evaluating it again.
+// its kernel gradient factor F_ab = (dW/dr)/r, so that grad_a W_ab = F_ab r_ab, and the pair
+// vector r_ab = r_a - r_b (the minimum image under the neighbour list's periodicity). Every
+// operator at those positions reads the kernel and r_ab from here instead of computing them
+// again.
 #include <cstddef>
 #include <span>
 #include <vector>
@@ -28,11 +30,13 @@ class KernelPairs {
   int end(std::size_t a) const { return offsets_[a + 1]; }
   int neighbour(int k) const { return neighbour_[static_cast<std::size_t>(k)]; }
   double factor(int k) const { return factor_[static_cast<std::size_t>(k)]; }
+  Vec2 r(int k) const { return r_[static_cast<std::size_t>(k)]; }
 
  private:
   std::vector<int> offsets_;
   std::vector<int> neighbour_;
   std::vector<double> factor_;
+  std::vector<Vec2> r_;
   std::vector<int> row_count_;
 };
 

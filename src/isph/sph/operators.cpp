@@ -13,8 +13,7 @@ void velocity_divergence(const KernelPairs& pairs, SphFields f, std::span<const 
     double sum = 0.0;
     for (int k = pairs.begin(a); k < pairs.end(a); ++k) {
       const int b = pairs.neighbour(k);
-      sum += f.mass[b] * pairs.factor(k) *
-             dot(velocity[a] - velocity[b], f.position[a] - f.position[b]);
+      sum += f.mass[b] * pairs.factor(k) * dot(velocity[a] - velocity[b], pairs.r(k));
     }
     out[a] = f.density[a] > 0.0 ? -sum / f.density[a] : 0.0;
   }
@@ -28,7 +27,7 @@ void viscous_acceleration(const KernelPairs& pairs, SphFields f, std::span<const
     Vec2 acc;
     for (int k = pairs.begin(a); k < pairs.end(a); ++k) {
       const int b = pairs.neighbour(k);
-      const double r2 = norm2(f.position[a] - f.position[b]);
+      const double r2 = norm2(pairs.r(k));
       const double c = f.mass[b] * 4.0 * viscosity / (f.density[a] + f.density[b]) *
                        pairs.factor(k) * r2 / (r2 + eta2);
       acc += c * (velocity[a] - velocity[b]);
@@ -47,7 +46,7 @@ void pressure_gradient(const KernelPairs& pairs, SphFields f, std::span<const do
     for (int k = pairs.begin(a); k < pairs.end(a); ++k) {
       const int b = pairs.neighbour(k);
       const double pb = pressure[b] / (f.density[b] * f.density[b]);
-      g += (f.mass[b] * (pa + pb) * pairs.factor(k)) * (f.position[a] - f.position[b]);
+      g += (f.mass[b] * (pa + pb) * pairs.factor(k)) * pairs.r(k);
     }
     out[a] = g;
   }
@@ -67,7 +66,7 @@ SupportMoment support_moment(const KernelPairs& pairs, SphFields f, std::size_t 
   SupportMoment m;
   for (int k = pairs.begin(a); k < pairs.end(a); ++k) {
     const int b = pairs.neighbour(k);
-    const Vec2 r = f.position[a] - f.position[b];
+    const Vec2 r = pairs.r(k);
     const double w = -f.mass[b] / f.density[b] * pairs.factor(k);
     m.xx += w * r.x * r.x;
     m.xy += w * r.x * r.y;
@@ -104,8 +103,8 @@ void pressure_laplacian(const KernelPairs& pairs, SphFields f, std::span<const d
     for (int k = pairs.begin(a); k < pairs.end(a); ++k) {
       const int b = pairs.neighbour(k);
       if (b == static_cast<int>(a)) continue;
-      sum += laplacian_coefficient(pairs.factor(k), norm2(f.position[a] - f.position[b]), f.mass[b],
-                                   f.density[a], f.density[b], eta2) *
+      sum += laplacian_coefficient(pairs.factor(k), norm2(pairs.r(k)), f.mass[b], f.density[a],
+                                   f.density[b], eta2) *
              (pressure[a] - pressure[b]);
     }
     out[a] = sum;

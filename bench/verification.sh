@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# The convergence tables of docs/verification.md: each verification case at three spacings,
+# per source term, with its error against the exact solution (bench/verification_rates) and
+# a log-log plot (tools/plot_verification.py). One table per argument, all by default:
+#   bench/verification.sh [taylor_green] [poiseuille] [hydrostatic]
+# Tables and CSVs go to $OUT (default results/verification), figures to docs/results/verification.
+set -euo pipefail
+repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+out=${OUT:-$repo/results/verification}
+figs=$repo/docs/results/verification
+mkdir -p "$out" "$figs"
+rates=$repo/build/bench/verification_rates
+tables=("$@")
+((${#tables[@]})) || tables=(taylor_green poiseuille hydrostatic)
+export OMP_NUM_THREADS=${OMP_NUM_THREADS:-1}
+for t in "${tables[@]}"; do
+  case $t in
+    taylor_green)
+      "$rates" taylor_green "$repo/cases/verification/taylor_green.toml" \
+        --spacings 0.04,0.02,0.01 --times "${TG_TIMES:-0.2,1.0}" --csv "$out/taylor_green.csv" |
+        tee "$out/taylor_green.md"
+      /usr/bin/python3 "$repo/tools/plot_verification.py" "$out/taylor_green.csv" --time 1.0 \
+        --out "$figs/taylor_green.png" --title "Taylor-Green, Re = 100: velocity L2 at t = 1 s"
+      ;;
+    poiseuille)
+      "$rates" poiseuille "$repo/cases/verification/poiseuille.toml" --sources mixed,density,divergence \
+        --spacings 4e-5,2e-5,1e-5 --times 0.0225,0.1125,0.225,1.0 --csv "$out/poiseuille.csv" |
+        tee "$out/poiseuille.md"
+      /usr/bin/python3 "$repo/tools/plot_verification.py" "$out/poiseuille.csv" --time 0.1125 \
+        --out "$figs/poiseuille.png" --title "Poiseuille start-up: RMS error / u_max at t = 0.1125 s"
+      ;;
+    hydrostatic)
+      "$rates" hydrostatic "$repo/cases/hydrostatic.toml" --spacings 0.02,0.01,0.005 \
+        --times 1.0 --csv "$out/hydrostatic.csv" | tee "$out/hydrostatic.md"
+      /usr/bin/python3 "$repo/tools/plot_verification.py" "$out/hydrostatic.csv" \
+        --out "$figs/hydrostatic.png" --title "Still water: p L2 error against rho g (H - y)"
+      ;;
+    *) echo "unknown table $t" >&2; exit 2 ;;
+  esac
+done

@@ -1,0 +1,99 @@
+#pragma once
+// The verification problems of docs/verification.md: a case run from its initial state with
+// its error against the exact solution measured at given times. Used by the tests
+// (tests/test_verification.cpp) and by the rate tables (bench/verification_rates.cpp).
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "isph/cases/exact_solutions.hpp"
+#include "isph/diagnostics/verification_errors.hpp"
+#include "isph/solver/simulation.hpp"
+
+namespace isph {
+
+// taylor_green: [initial.taylor_green], relative L2 error of the velocity, and the relative
+//   error of the kinetic energy ratio KE(t)/KE(0) against exp(-16 pi^2 nu t/L^2).
+// poiseuille: start-up from rest between walls at the fluid block's lower and upper edges,
+//   driven by gravity = [F, 0]; RMS velocity error over the steady centre-line speed
+//   F L^2/(8 nu).
+// hydrostatic: still water; relative L2 error of p against rho0 |g| (H - y), H the fluid
+//   block's top.
+enum class Problem { taylor_green, poiseuille, hydrostatic };
+
+struct ErrorSample {
+  double time = 0.0;
+  double error = 0.0;
+  double energy_error = 0.0;  // taylor_green only
+};
+
+struct VerificationRun {
+  std::vector<ErrorSample> samples;
+  long steps = 0;
+  std::size_t fluid_particles = 0;
+  double seconds = 0.0;  // wall-clock
+};
+
+inline ErrorSample measure(const Simulation& sim, Problem problem, double ke0) {
+  const Case& c = sim.config();
+  const Particles& p = sim.particles();
+  ErrorSample s;
+  s.time = sim.time();
+  switch (problem) {
+    case Problem::taylor_green: {
+      const TaylorGreenVortex tg{c.taylor_green->speed,
+                                 c.domain.periodic_x[1] - c.domain.periodic_x[0],
+                                 c.fluid.viscosity,
+                                 c.fluid.rest_density,
+                                 {c.domain.periodic_x[0], c.domain.periodic_y[0]}};
+      s.error = relative_velocity_error(p, [&](Vec2 x) { return tg.velocity(x, s.time); });
+      const double want = tg.energy_ratio(s.time);
+      s.energy_error = std::abs(fluid_kinetic_energy(p) / ke0 - want) / want;
+      break;
+    }
+    case Problem::poiseuille: {
+      const FluidBlock& b = c.fluid_blocks.at(0);
+      const PoiseuilleStartUp flow{c.fluid.gravity.x, b.max.y - b.min.y, c.fluid.viscosity};
+      s.error = rms_velocity_error(
+          p, [&](Vec2 x) { return Vec2{flow.velocity(x.y - b.min.y, s.time), 0.0}; },
+          flow.steady_maximum());
+      break;
+    }
+    case Problem::hydrostatic: {
+      const double top = c.fluid_blocks.at(0).max.y;
+      const double rg = c.fluid.rest_density * norm(c.fluid.gravity);
+      s.error = relative_pressure_error(p, [&](Vec2 x) { return rg * (top - x.y); });
+      break;
+    }
+  }
+  return s;
+}
+
+// Runs the case from its initial state and measures at the first step at or after each of
+// `times` (ascending; the exact solution is taken at the step's own time).
+inline VerificationRun run_verification(const Case& c, Problem problem,
+                                        const std::vector<double>& times) {
+  if (problem == Problem::taylor_green && !c.taylor_green)
+    throw std::invalid_argument("the case has no [initial.taylor_green]");
+  const auto t0 = std::chrono::steady_clock::now();
+  Simulation sim(c);
+  const double ke0 = fluid_kinetic_energy(sim.particles());
+  VerificationRun run;
+  run.fluid_particles = sim.particles().n_fluid;
+  for (double t : times) {
+    while (sim.time() < t * (1.0 - 1e-12)) sim.step();
+    run.samples.push_back(measure(sim, problem, ke0));
+  }
+  run.steps = sim.step_count();
+  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return run;
+}
+
+// The observed order of convergence between two resolutions: log(e1/e2)/log(dx1/dx2).
+inline double observed_order(double dx1, double e1, double dx2, double e2) {
+  return std::log(e1 / e2) / std::log(dx1 / dx2);
+}
+
+}  // namespace isph

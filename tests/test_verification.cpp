@@ -1,0 +1,65 @@
+// Convergence against exact solutions (docs/verification.md) on the two cheapest spacings of
+// each table: the error must fall by the factor the full tables justify when dx halves. The
+// full tables (three spacings, every source term) are bench/verification.sh.
+#include <gtest/gtest.h>
+
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "isph/io/case_reader.hpp"
+#include "isph/verification/problems.hpp"
+
+namespace {
+
+isph::Case verification_case(const std::string& name, const std::vector<std::string>& sets) {
+  return isph::read_case(std::string(ISPH_SOURCE_DIR) + "/cases/verification/" + name + ".toml",
+                         sets);
+}
+
+struct Pair {
+  isph::VerificationRun coarse, fine;
+};
+
+Pair run_pair(const std::string& name, isph::Problem problem, double dx,
+              std::vector<std::string> sets, double time) {
+  Pair out;
+  for (double spacing : {dx, dx / 2}) {
+    std::vector<std::string> s = sets;
+    s.push_back("particles.spacing=" + std::to_string(spacing));
+    const isph::VerificationRun run =
+        isph::run_verification(verification_case(name, s), problem, {time});
+    (spacing == dx ? out.coarse : out.fine) = run;
+    std::cout << name << " " << (sets.empty() ? "" : sets[0]) << " dx = " << spacing
+              << ": error " << run.samples[0].error << " at t = " << run.samples[0].time
+              << " (" << run.steps << " steps)\n";
+  }
+  return out;
+}
+
+// TAYLOR_GREEN_RATIO: the factor by which the velocity error at t falls from L/25 to L/50.
+constexpr double kTaylorGreenRatio = 1.5;
+constexpr double kTaylorGreenTime = 0.2;
+
+TEST(TaylorGreen, VelocityErrorFallsWhenSpacingHalves) {
+  for (const char* source : {"density", "divergence", "mixed"}) {
+    const Pair r = run_pair("taylor_green", isph::Problem::taylor_green, 0.04,
+                            {std::string("ppe.source_term=") + source}, kTaylorGreenTime);
+    const double ratio = r.coarse.samples[0].error / r.fine.samples[0].error;
+    EXPECT_GE(ratio, kTaylorGreenRatio) << source << ": error " << r.coarse.samples[0].error
+                                        << " -> " << r.fine.samples[0].error;
+  }
+}
+
+constexpr double kPoiseuilleRatio = 1.5;
+constexpr double kPoiseuilleTime = 0.1;
+
+TEST(Poiseuille, StartUpProfileErrorFallsWhenSpacingHalves) {
+  const Pair r =
+      run_pair("poiseuille", isph::Problem::poiseuille, 4e-5, {}, kPoiseuilleTime);
+  const double ratio = r.coarse.samples[0].error / r.fine.samples[0].error;
+  EXPECT_GE(ratio, kPoiseuilleRatio) << "error " << r.coarse.samples[0].error << " -> "
+                                     << r.fine.samples[0].error;
+}
+
+}  // namespace
