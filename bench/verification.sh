@@ -17,14 +17,16 @@ for t in "${tables[@]}"; do
   case $t in
     taylor_green)
       "$rates" taylor_green "$repo/cases/verification/taylor_green.toml" \
-        --spacings 0.04,0.02,0.01 --times "${TG_TIMES:-0.2,1.0}" --csv "$out/taylor_green.csv" |
+        --spacings 0.04,0.02,0.01 --times "${TG_TIMES:-0.05,0.1,0.2,0.5,1.0}" --csv "$out/taylor_green.csv" |
         tee "$out/taylor_green.md"
-      /usr/bin/python3 "$repo/tools/plot_verification.py" "$out/taylor_green.csv" --time 1.0 \
-        --out "$figs/taylor_green.png" --title "Taylor-Green, Re = 100: velocity L2 at t = 1 s"
+      for t in 0.05 1.0; do
+        /usr/bin/python3 "$repo/tools/plot_verification.py" "$out/taylor_green.csv" --time $t \
+          --out "$figs/taylor_green_t$t.png" --title "Taylor-Green, Re = 100: velocity L2 at t = $t s"
+      done
       ;;
     poiseuille)
       "$rates" poiseuille "$repo/cases/verification/poiseuille.toml" --sources mixed,density,divergence \
-        --spacings 4e-5,2e-5,1e-5 --times 0.0225,0.1125,0.225,1.0 --csv "$out/poiseuille.csv" |
+        --spacings 4e-5,2e-5,1e-5 --times 0.0225,0.1125,0.225 --csv "$out/poiseuille.csv" |
         tee "$out/poiseuille.md"
       /usr/bin/python3 "$repo/tools/plot_verification.py" "$out/poiseuille.csv" --time 0.1125 \
         --out "$figs/poiseuille.png" --title "Poiseuille start-up: RMS error / u_max at t = 0.1125 s"

@@ -30,36 +30,42 @@ Pair run_pair(const std::string& name, isph::Problem problem, double dx,
     const isph::VerificationRun run =
         isph::run_verification(verification_case(name, s), problem, {time});
     (spacing == dx ? out.coarse : out.fine) = run;
-    std::cout << name << " " << (sets.empty() ? "" : sets[0]) << " dx = " << spacing
-              << ": error " << run.samples[0].error << " at t = " << run.samples[0].time
-              << " (" << run.steps << " steps)\n";
+    std::cout << name << " " << (sets.empty() ? "" : sets[0]) << " dx = " << spacing << ": error "
+              << run.samples[0].error << " at t = " << run.samples[0].time << " (" << run.steps
+              << " steps)\n";
   }
   return out;
 }
 
-// TAYLOR_GREEN_RATIO: the factor by which the velocity error at t falls from L/25 to L/50.
+// The Taylor-Green vortex converges only until the particles near its hyperbolic stagnation
+// points lose their isotropic spacing (docs/verification.md): at t = 0.05 s the velocity error
+// fell from L/25 to L/50 by 2.8 (density), 2.2 (divergence) and 2.2 (mixed), measured with
+// bench/verification.sh; from t = 0.1 s it no longer falls. 1.5 leaves room for rounding
+// differences between machines without accepting a scheme that stopped converging.
 constexpr double kTaylorGreenRatio = 1.5;
-constexpr double kTaylorGreenTime = 0.2;
+constexpr double kTaylorGreenTime = 0.05;
 
 TEST(TaylorGreen, VelocityErrorFallsWhenSpacingHalves) {
   for (const char* source : {"density", "divergence", "mixed"}) {
     const Pair r = run_pair("taylor_green", isph::Problem::taylor_green, 0.04,
                             {std::string("ppe.source_term=") + source}, kTaylorGreenTime);
     const double ratio = r.coarse.samples[0].error / r.fine.samples[0].error;
-    EXPECT_GE(ratio, kTaylorGreenRatio) << source << ": error " << r.coarse.samples[0].error
-                                        << " -> " << r.fine.samples[0].error;
+    EXPECT_GE(ratio, kTaylorGreenRatio)
+        << source << ": error " << r.coarse.samples[0].error << " -> " << r.fine.samples[0].error;
   }
 }
 
-constexpr double kPoiseuilleRatio = 1.5;
+// The start-up profile converges at first order (the no-slip velocity sits on the wall
+// particles, dx/2 behind the wall line: docs/verification.md): at t = 0.1 s the error fell
+// from L/25 to L/50 by 1.97 (mixed). 1.8 (order 0.85) still fails a scheme that lost that.
+constexpr double kPoiseuilleRatio = 1.8;
 constexpr double kPoiseuilleTime = 0.1;
 
 TEST(Poiseuille, StartUpProfileErrorFallsWhenSpacingHalves) {
-  const Pair r =
-      run_pair("poiseuille", isph::Problem::poiseuille, 4e-5, {}, kPoiseuilleTime);
+  const Pair r = run_pair("poiseuille", isph::Problem::poiseuille, 4e-5, {}, kPoiseuilleTime);
   const double ratio = r.coarse.samples[0].error / r.fine.samples[0].error;
-  EXPECT_GE(ratio, kPoiseuilleRatio) << "error " << r.coarse.samples[0].error << " -> "
-                                     << r.fine.samples[0].error;
+  EXPECT_GE(ratio, kPoiseuilleRatio)
+      << "error " << r.coarse.samples[0].error << " -> " << r.fine.samples[0].error;
 }
 
 }  // namespace

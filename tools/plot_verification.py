@@ -37,22 +37,24 @@ def main():
         with open(f) as fh:
             rows += list(csv.DictReader(fh))
     fig, ax = plt.subplots(figsize=(5.5, 4.2))
-    all_dx = []
+    all_dx, anchor = [], None
     for term in ["density", "divergence", "mixed"]:
         mine = [r for r in rows if r["source_term"] == term]
         if not mine:
             continue
         times = sorted({float(r["time"]) for r in mine})
         want = times[-1] if a.time is None else min(times, key=lambda t: abs(t - a.time))
-        # Each run measured at the first step at or after the wanted time: the nearest sample.
+        # Each run measured at the first step at or after the wanted time: its nearest sample.
         pts = {}
         for r in mine:
             dx, t = float(r["spacing"]), float(r["time"])
-            if abs(t - want) <= 0.05 * max(want, 1e-30) + 1e-12:
-                pts[dx] = float(r[a.column])
+            if dx not in pts or abs(t - want) < abs(pts[dx][0] - want):
+                pts[dx] = (t, float(r[a.column]))
+        pts = {d: e for d, (t, e) in pts.items()}
         dx = sorted(pts, reverse=True)
         err = [pts[d] for d in dx]
         all_dx += dx
+        anchor = max(anchor or 0.0, err[0])
         label = term
         if len(dx) >= 2:
             order = math.log(err[-2] / err[-1]) / math.log(dx[-2] / dx[-1])
@@ -60,7 +62,7 @@ def main():
         ax.loglog(dx, err, "o-", color=TERM_COLOURS[term], label=label)
     if all_dx:
         lo, hi = min(all_dx), max(all_dx)
-        ref = max(float(r[a.column]) for r in rows)
+        ref = 1.5 * anchor
         for order, style in [(1, "k--"), (2, "k:")]:
             ax.loglog([hi, lo], [ref, ref * (lo / hi) ** order], style, lw=0.8,
                       label=f"slope {order}")

@@ -57,7 +57,10 @@ inline ErrorSample measure(const Simulation& sim, Problem problem, double ke0) {
       const FluidBlock& b = c.fluid_blocks.at(0);
       const PoiseuilleStartUp flow{c.fluid.gravity.x, b.max.y - b.min.y, c.fluid.viscosity};
       s.error = rms_velocity_error(
-          p, [&](Vec2 x) { return Vec2{flow.velocity(x.y - b.min.y, s.time), 0.0}; },
+          p,
+          [&](Vec2 x) {
+            return Vec2{flow.velocity(x.y - b.min.y, s.time), 0.0};
+          },
           flow.steady_maximum());
       break;
     }
