@@ -44,7 +44,7 @@ Case dambreak_case(long n_fluid) {
   c.boundary.dummy_layers = 2;
   c.fluid_blocks.push_back({{0.0, 0.0}, {0.4, 0.8}});
   c.walls.push_back(
-      {"tank", {{0.0, 0.0}, {1.6, 0.0}, {1.6, 1.6}, {0.0, 1.6}, {0.0, 0.0}}, FluidSide::left});
+      {"tank", {{0.0, 0.0}, {1.6, 0.0}, {1.6, 1.6}, {0.0, 1.6}, {0.0, 0.0}}, FluidSide::left, {}});
   return c;
 }
 

@@ -2,7 +2,7 @@
 # The convergence tables of docs/verification.md: each verification case at three spacings,
 # per source term, with its error against the exact solution (bench/verification_rates) and
 # a log-log plot (tools/plot_verification.py). One table per argument, all by default:
-#   bench/verification.sh [taylor_green] [poiseuille] [hydrostatic]
+#   bench/verification.sh [taylor_green] [poiseuille] [couette] [hydrostatic]
 # Tables and CSVs go to $OUT (default results/verification), figures to docs/results/verification.
 set -euo pipefail
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -11,7 +11,7 @@ figs=$repo/docs/results/verification
 mkdir -p "$out" "$figs"
 rates=$repo/build/bench/verification_rates
 tables=("$@")
-((${#tables[@]})) || tables=(taylor_green poiseuille hydrostatic)
+((${#tables[@]})) || tables=(taylor_green poiseuille couette hydrostatic)
 export OMP_NUM_THREADS=${OMP_NUM_THREADS:-1}
 for t in "${tables[@]}"; do
   case $t in
@@ -31,11 +31,18 @@ for t in "${tables[@]}"; do
       /usr/bin/python3 "$repo/tools/plot_verification.py" "$out/poiseuille.csv" --time 0.1125 \
         --out "$figs/poiseuille.png" --title "Poiseuille start-up: RMS error / u_max at t = 0.1125 s"
       ;;
+    couette)
+      "$rates" couette "$repo/cases/verification/couette.toml" --sources mixed \
+        --spacings 4e-5,2e-5,1e-5 --times 0.0225,0.1125,0.225 --csv "$out/couette.csv" |
+        tee "$out/couette.md"
+      /usr/bin/python3 "$repo/tools/plot_verification.py" "$out/couette.csv" --time 0.1125 \
+        --out "$figs/couette.png" --title "Couette start-up: RMS error / U at t = 0.1125 s"
+      ;;
     hydrostatic)
       "$rates" hydrostatic "$repo/cases/hydrostatic.toml" --spacings 0.02,0.01,0.005 \
         --times 1.0 --csv "$out/hydrostatic.csv" | tee "$out/hydrostatic.md"
       /usr/bin/python3 "$repo/tools/plot_verification.py" "$out/hydrostatic.csv" \
-        --out "$figs/hydrostatic.png" --title "Still water: p L2 error against rho g (H - y)"
+        --out "$figs/hydrostatic.png" --title "Still water: p L2 error against rho g (H - y), t = 1 s"
       ;;
     *) echo "unknown table $t" >&2; exit 2 ;;
   esac

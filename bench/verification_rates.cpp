@@ -6,7 +6,7 @@
 //   verification_rates PROBLEM CASE.toml --spacings 0.04,0.02 [--sources density,mixed]
 //                      [--times 0.5,1.0] [--set key=value ...] [--csv FILE]
 //
-// PROBLEM is taylor_green, poiseuille or hydrostatic. Exit 2 on bad arguments or input.
+// PROBLEM is taylor_green, poiseuille, couette or hydrostatic. Exit 2 on bad arguments or input.
 #include <fmt/format.h>
 
 #include <cstdio>
@@ -38,7 +38,7 @@ std::vector<double> numbers(const std::string& s) {
 
 int usage(const std::string& why) {
   std::cerr << "verification_rates: " << why
-            << "\nusage: verification_rates taylor_green|poiseuille|hydrostatic CASE.toml "
+            << "\nusage: verification_rates taylor_green|poiseuille|couette|hydrostatic CASE.toml "
                "--spacings DX1,DX2,... [--sources density,divergence,mixed] [--times T1,T2,...] "
                "[--set key=value ...] [--csv FILE]\n";
   return 2;
@@ -52,6 +52,7 @@ int main(int argc, char** argv) {
   const std::map<std::string, isph::Problem> problems = {
       {"taylor_green", isph::Problem::taylor_green},
       {"poiseuille", isph::Problem::poiseuille},
+      {"couette", isph::Problem::couette},
       {"hydrostatic", isph::Problem::hydrostatic}};
   if (!problems.count(args[0])) return usage("unknown problem '" + args[0] + "'");
   const isph::Problem problem = problems.at(args[0]);

@@ -46,7 +46,8 @@ Case flume(double dx, double run, double scale = 1.0) {
   c.walls.push_back(
       {"flume",
        {{0.0, 5.0 * scale}, {0.0, 0.0}, {toe, 0.0}, {top, rise}, {end, rise}, {end, 9.0 * scale}},
-       FluidSide::left});
+       FluidSide::left,
+       {}});
   c.fluid_polygons.push_back(
       {{{0.0, 0.0}, {toe, 0.0}, {top, rise}, {end, rise}, {end, swl}, {0.0, swl}}});
   return c;
@@ -157,7 +158,8 @@ TEST(PaperForceGauge, HydrostaticWallForce) {
     c.name = "hydrostatic";
     c.particles.spacing = 0.02;
     c.fluid_blocks.push_back({{0.0, 0.0}, {1.0, H}});
-    c.walls.push_back({"tank", {{0.0, 0.7}, {0.0, 0.0}, {1.0, 0.0}, {1.0, 0.7}}, FluidSide::left});
+    c.walls.push_back(
+        {"tank", {{0.0, 0.7}, {0.0, 0.0}, {1.0, 0.0}, {1.0, 0.7}}, FluidSide::left, {}});
     c.force_gauges.push_back({"right", "tank", {1.0, 0.0}, {1.0, 0.7}, 1.0});
     BuiltCase b = build_case(c);
     Particles& p = b.particles;
@@ -178,7 +180,8 @@ TEST(PaperWaveGauge, StillWaterReadsTheDepth) {
     Case c;
     c.particles.spacing = 0.02;
     c.fluid_blocks.push_back({{0.0, 0.0}, {1.0, 0.5}});
-    c.walls.push_back({"tank", {{0.0, 0.7}, {0.0, 0.0}, {1.0, 0.0}, {1.0, 0.7}}, FluidSide::left});
+    c.walls.push_back(
+        {"tank", {{0.0, 0.7}, {0.0, 0.0}, {1.0, 0.0}, {1.0, 0.7}}, FluidSide::left, {}});
     const BuiltCase b = build_case(c);
     for (double x : {0.1, 0.5, 0.83}) {
       const WaveGauge g({"g", x}, 0, b.segments, 0.02, c.smoothing_length());
@@ -197,7 +200,7 @@ TEST(PaperWaveGauge, StillWaterReadsTheDepth) {
   }
   {  // No bed under the gauge: a geometry error naming the gauge.
     Case c;
-    c.walls.push_back({"w", {{0.0, 1.0}, {0.0, 0.0}, {1.0, 0.0}}, FluidSide::left});
+    c.walls.push_back({"w", {{0.0, 1.0}, {0.0, 0.0}, {1.0, 0.0}}, FluidSide::left, {}});
     const auto segs = wall_segments(c.walls);
     EXPECT_THROW(WaveGauge({"g", 2.0}, 3, segs, 0.02, 0.026), GeometryError);
   }
@@ -210,8 +213,10 @@ Case flat_solitary(double d, double ratio, double dx, double length, double cres
   c.name = "solitary_flat";
   c.particles.spacing = dx;
   c.fluid_blocks.push_back({{0.0, 0.0}, {length, d}});
-  c.walls.push_back(
-      {"tank", {{0.0, 3.0 * d}, {0.0, 0.0}, {length, 0.0}, {length, 3.0 * d}}, FluidSide::left});
+  c.walls.push_back({"tank",
+                     {{0.0, 3.0 * d}, {0.0, 0.0}, {length, 0.0}, {length, 3.0 * d}},
+                     FluidSide::left,
+                     {}});
   SolitaryWaveSpec w;
   w.height = ratio * d;
   w.depth = d;

@@ -68,4 +68,17 @@ TEST(Poiseuille, StartUpProfileErrorFallsWhenSpacingHalves) {
       << "error " << r.coarse.samples[0].error << " -> " << r.fine.samples[0].error;
 }
 
+// The Couette start-up (the top wall slides at U, [[wall]] velocity) converges at first order
+// too, for the same reason as Poiseuille: at t = 0.1 s the error fell from L/25 to L/50 by
+// 1.95 (mixed). 1.8 as for Poiseuille.
+constexpr double kCouetteRatio = 1.8;
+constexpr double kCouetteTime = 0.1;
+
+TEST(Couette, StartUpProfileErrorFallsWhenSpacingHalves) {
+  const Pair r = run_pair("couette", isph::Problem::couette, 4e-5, {}, kCouetteTime);
+  const double ratio = r.coarse.samples[0].error / r.fine.samples[0].error;
+  EXPECT_GE(ratio, kCouetteRatio) << "error " << r.coarse.samples[0].error << " -> "
+                                  << r.fine.samples[0].error;
+}
+
 }  // namespace

@@ -131,6 +131,11 @@ BuiltCase build_case(const Case& c) {
     p.wall_normal[k] = bset.wall_normal[i];
     p.segment[k] = bset.wall_segment[i];
     p.wall_length[k] = bset.wall_length[i];
+    if (bset.wall_segment[i] >= 0)  // a sliding wall's velocity; corner particles stay at rest
+      p.velocity[k] =
+          c.walls[static_cast<std::size_t>(
+                      out.segments[static_cast<std::size_t>(bset.wall_segment[i])].wall)]
+              .velocity;
   }
   for (std::size_t i = 0; i < p.n_dummy; ++i) {
     const std::size_t k = p.first_dummy() + i;
@@ -139,6 +144,7 @@ BuiltCase build_case(const Case& c) {
     p.wall_normal[k] = bset.dummy_normal[i];
     p.segment[k] = bset.dummy_segment[i];
     p.owner[k] = static_cast<int>(p.first_wall()) + bset.dummy_owner[i];
+    p.velocity[k] = p.velocity[static_cast<std::size_t>(p.owner[k])];
   }
 
   // Mass: each particle stands for the square of its own spacing, scaled so that an

@@ -127,6 +127,9 @@ struct WallSpec {
   std::string name;
   std::vector<Vec2> points;  // a polyline; closed when the last point equals the first
   FluidSide fluid_side = FluidSide::left;
+  // Tangential velocity of the wall's surface (m/s): the wall slides along itself, so its
+  // particles keep their places and carry this velocity (Couette flow). Zero: at rest.
+  Vec2 velocity;
 };
 
 struct ProbeSpec {

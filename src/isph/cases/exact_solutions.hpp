@@ -61,4 +61,24 @@ struct PoiseuilleStartUp {
   double steady_maximum() const { return force * width * width / (8.0 * viscosity); }
 };
 
+// Start-up of plane Couette flow: fluid at rest between a wall at y = 0 and one at y = L that
+// slides at U from t = 0 (Morris, Fox & Zhu 1997, Eq. 22):
+//   u(y, t) = U y/L + sum_{n>=1} 2U/(n pi) (-1)^n sin(n pi y/L) exp(-n^2 pi^2 nu t/L^2).
+struct CouetteStartUp {
+  double speed = 0.0;  // U, m/s
+  double width = 1.0;  // L
+  double viscosity = 1.0;
+
+  double velocity(double y, double t, int terms = 2000) const {
+    const double pi = std::numbers::pi, L = width;
+    double u = speed * y / L;
+    for (int n = 1; n <= terms; ++n) {
+      const double decay = std::exp(-n * n * pi * pi * viscosity * t / (L * L));
+      if (decay < 1e-18) break;
+      u += 2.0 * speed / (n * pi) * (n % 2 ? -1.0 : 1.0) * std::sin(n * pi * y / L) * decay;
+    }
+    return u;
+  }
+};
+
 }  // namespace isph

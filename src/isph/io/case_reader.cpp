@@ -543,6 +543,15 @@ Case read_case(const std::string& path, const std::vector<std::string>& override
                     [&](Vec2 q) { return same_point(q, w.points[0]); }))
       fail(ctx, t.path("points"), t.node("points"), "has zero length (all its points coincide)");
     w.fluid_side = t.choice("fluid_side", WallSpec{}.fluid_side);
+    w.velocity = t.vec2("velocity", Vec2{});
+    for (std::size_t i = 0; i + 1 < w.points.size(); ++i) {
+      const Vec2 d = w.points[i + 1] - w.points[i];
+      if (std::abs(cross(d, w.velocity)) > 1e-9 * norm(d) * norm(w.velocity))
+        fail(ctx, t.path("velocity"), t.node("velocity"),
+             fmt::format("must be along every segment of the wall (the wall slides along itself; "
+                         "segment {} is not parallel to it)",
+                         i));
+    }
     for (const auto& other : c.walls)
       if (other.name == w.name) fail(ctx, t.path("name"), t.self(), "duplicate wall name");
     c.walls.push_back(w);
@@ -795,9 +804,12 @@ toml::table case_to_table(const Case& c, bool resolved_paths) {
   for (const auto& b : c.fluid_blocks)
     blocks.push_back(toml::table{{"min", pair(b.min)}, {"max", pair(b.max)}});
   for (const auto& p : c.fluid_polygons) polys.push_back(toml::table{{"points", pts(p.points)}});
-  for (const auto& w : c.walls)
-    walls.push_back(toml::table{
-        {"name", w.name}, {"points", pts(w.points)}, {"fluid_side", name_of(w.fluid_side)}});
+  for (const auto& w : c.walls) {
+    toml::table wall{
+        {"name", w.name}, {"points", pts(w.points)}, {"fluid_side", name_of(w.fluid_side)}};
+    if (w.velocity.x != 0.0 || w.velocity.y != 0.0) wall.insert("velocity", pair(w.velocity));
+    walls.push_back(std::move(wall));
+  }
   for (const auto& p : c.probes)
     probes.push_back(toml::table{{"name", p.name}, {"position", pair(p.position)}});
   for (const auto& g : c.force_gauges)

@@ -229,8 +229,9 @@ void Simulation::density_and_free_surface() {
 void Simulation::pressure_source() {
   StepState& s = state_;
   StageTimer timer(times_.source);
-  // Walls and dummies have zero velocity; u* of fluid particles is in u_star.
-  for (std::size_t a = p_.n_fluid; a < p_.size(); ++a) s.u_star[a] = {};
+  // Walls and dummies keep their velocity (zero, or a sliding wall's); u* of fluid particles
+  // is in u_star.
+  for (std::size_t a = p_.n_fluid; a < p_.size(); ++a) s.u_star[a] = p_.velocity[a];
   velocity_divergence(s.pairs, {p_.position, p_.mass, p_.density}, s.u_star,
                       std::span<double>(s.divergence.data(), p_.n_rows()));
   const double theta = case_.ppe.density_weight();

@@ -21,7 +21,9 @@ namespace isph {
 //   F L^2/(8 nu).
 // hydrostatic: still water; relative L2 error of p against rho0 |g| (H - y), H the fluid
 //   block's top.
-enum class Problem { taylor_green, poiseuille, hydrostatic };
+// couette: start-up between a wall at rest at the fluid block's lower edge and one sliding at
+//   U (the [[wall]] named "top") at its upper edge; RMS velocity error over U.
+enum class Problem { taylor_green, poiseuille, couette, hydrostatic };
 
 struct ErrorSample {
   double time = 0.0;
@@ -62,6 +64,20 @@ inline ErrorSample measure(const Simulation& sim, Problem problem, double ke0) {
             return Vec2{flow.velocity(x.y - b.min.y, s.time), 0.0};
           },
           flow.steady_maximum());
+      break;
+    }
+    case Problem::couette: {
+      const FluidBlock& b = c.fluid_blocks.at(0);
+      double speed = 0.0;
+      for (const auto& w : c.walls)
+        if (w.name == "top") speed = w.velocity.x;
+      const CouetteStartUp flow{speed, b.max.y - b.min.y, c.fluid.viscosity};
+      s.error = rms_velocity_error(
+          p,
+          [&](Vec2 x) {
+            return Vec2{flow.velocity(x.y - b.min.y, s.time), 0.0};
+          },
+          speed);
       break;
     }
     case Problem::hydrostatic: {
