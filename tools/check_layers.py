@@ -15,7 +15,7 @@ import sys
 ORDER = ["core", "kernel",                                                 # isph_core
          "neighbours", "sph", "boundary", "ppe", "diagnostics", "cases",   # isph_numerics
          "hypre",                                                          # isph_hypre
-         "solver",                                                         # isph_solver
+         "solver", "verification",                                         # isph_solver
          "io",                                                             # isph_io
          "app"]                                                            # the isph program
 INCLUDE = re.compile(r'^\s*#\s*include\s+"isph/([a-z_]+)/')

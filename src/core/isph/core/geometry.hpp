@@ -22,6 +22,9 @@ struct WallSpec {
   std::string name;
   std::vector<Vec2> points;  // a polyline; closed when the last point equals the first
   FluidSide fluid_side = FluidSide::left;
+  // Tangential velocity of the wall's surface (m/s): the wall slides along itself, so its
+  // particles keep their places and carry this velocity (Couette flow). Zero: at rest.
+  Vec2 velocity;
 };
 
 struct ProbeSpec {
@@ -50,6 +53,13 @@ struct SolitaryWaveSpec {
   double depth = 0.0;              // d, still-water depth under the wave, m
   double crest_x = 0.0;            // x0, m
   double still_water_level = 0.0;  // y of the still-water surface; defaults to depth (bed at y = 0)
+};
+
+// Initial Taylor-Green vortex on a square period of side L ([domain] periodic in x and y),
+// with x, y measured from the period's lower corner: u = U sin(2 pi x/L) cos(2 pi y/L),
+// v = -U cos(2 pi x/L) sin(2 pi y/L), p = rho0 U^2/4 (cos(4 pi x/L) + cos(4 pi y/L)).
+struct TaylorGreenSpec {
+  double speed = 0.0;  // U, m/s
 };
 
 }  // namespace isph

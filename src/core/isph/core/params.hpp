@@ -1,6 +1,8 @@
 #pragma once
 // The parameters the numerics read (fluid, particles, time, PPE, boundary, stabilisation), as
 // resolved from a case file. Plain data; their names in a case file are in cases/names.hpp.
+#include <vector>
+
 #include "isph/core/vec2.hpp"
 
 namespace isph {
@@ -41,8 +43,9 @@ enum class PpeSolver { automatic, eigen, hypre };
 enum class Krylov { bicgstab, gmres };  // the Krylov method around BoomerAMG (hypre only)
 // Which particles are free surface (p = 0), docs/numerics.md §4: rho* < beta rho0 (Shao & Lo
 // 2003), position divergence below a limit (Lee et al. 2008), either, or auto (see
-// PpeParams::surface_criterion()).
-enum class SurfaceCriterion { automatic, density, position_divergence, either };
+// PpeParams::surface_criterion()); none for a flow with no free surface (a domain closed by
+// walls and periods, such as the Taylor-Green vortex or a periodic channel).
+enum class SurfaceCriterion { automatic, density, position_divergence, either, none };
 // The pressure gradient (Eq. 17) on free-surface particles: as it is, or divided by the
 // fraction of the kernel support that is filled (docs/numerics.md §4).
 enum class SurfaceGradient { renormalised, symmetric };
@@ -110,6 +113,14 @@ struct StabilisationParams {
   // removing the velocity component into the wall (a collision model, as in Lee et al. 2011).
   bool wall_guard = false;
   double wall_guard_distance = 0.25;
+};
+
+// Periodic directions ([domain], docs/case-file.md): [lo, hi] of the period, empty where the
+// direction is not periodic.
+struct DomainParams {
+  std::vector<double> periodic_x;
+  std::vector<double> periodic_y;
+  bool periodic() const { return !periodic_x.empty() || !periodic_y.empty(); }
 };
 
 }  // namespace isph

@@ -492,6 +492,33 @@ CaseFile read_case(const std::string& path, const std::vector<std::string>& over
         t.in_range("wall_guard_distance", 0.0, 0.5, d.stabilisation.wall_guard_distance);
     t.finish();
   }
+  {
+    TableReader t = top.table("domain");
+    // A period is a whole number of particle spacings (the lattice and a wall along it then
+    // join without a seam) and longer than the neighbour search radius twice over (5 h), so
+    // that one image of each pair is in range.
+    auto period = [&](const std::string& key) {
+      std::vector<double> v = t.numbers(key);
+      if (v.empty()) return v;
+      const std::string name = "domain." + key;
+      if (v.size() != 2 || !(v[1] > v[0]))
+        fail(ctx, name, t.node(key), "must be [lo, hi] with hi > lo");
+      const double cells = (v[1] - v[0]) / c.particles.spacing;
+      if (std::abs(cells - std::round(cells)) > 1e-6 * cells)
+        fail(ctx, name, t.node(key),
+             fmt::format("the period {:.6g} m is not a whole number of particle spacings ({:.6g} "
+                         "m): {:.6g} spacings",
+                         v[1] - v[0], c.particles.spacing, cells));
+      if (v[1] - v[0] < 5.0 * c.smoothing_length())
+        fail(ctx, name, t.node(key),
+             fmt::format("the period {:.6g} m is shorter than 5 h = {:.6g} m", v[1] - v[0],
+                         5.0 * c.smoothing_length()));
+      return v;
+    };
+    c.domain.periodic_x = period("periodic_x");
+    c.domain.periodic_y = period("periodic_y");
+    t.finish();
+  }
   for (auto& t : top.tables("fluid_block")) {
     FluidBlock b{t.vec2("min"), t.vec2("max")};
     if (!(b.max.x > b.min.x && b.max.y > b.min.y))
@@ -516,6 +543,15 @@ CaseFile read_case(const std::string& path, const std::vector<std::string>& over
                     [&](Vec2 q) { return same_point(q, w.points[0]); }))
       fail(ctx, t.path("points"), t.node("points"), "has zero length (all its points coincide)");
     w.fluid_side = t.choice("fluid_side", WallSpec{}.fluid_side);
+    w.velocity = t.vec2("velocity", Vec2{});
+    for (std::size_t i = 0; i + 1 < w.points.size(); ++i) {
+      const Vec2 d = w.points[i + 1] - w.points[i];
+      if (std::abs(cross(d, w.velocity)) > 1e-9 * norm(d) * norm(w.velocity))
+        fail(ctx, t.path("velocity"), t.node("velocity"),
+             fmt::format("must be along every segment of the wall (the wall slides along itself; "
+                         "segment {} is not parallel to it)",
+                         i));
+    }
     for (const auto& other : c.walls)
       if (other.name == w.name) fail(ctx, t.path("name"), t.self(), "duplicate wall name");
     c.walls.push_back(w);
@@ -570,6 +606,22 @@ CaseFile read_case(const std::string& path, const std::vector<std::string>& over
                          w.height / w.depth));
       c.solitary_wave = w;
       t.finish();
+    }
+    TableReader tg = initial.table("taylor_green");
+    if (tg.self()) {
+      TaylorGreenSpec v;
+      v.speed = tg.positive("speed");
+      const auto& px = c.domain.periodic_x;
+      const auto& py = c.domain.periodic_y;
+      if (px.empty() || py.empty() ||
+          std::abs((px[1] - px[0]) - (py[1] - py[0])) > 1e-9 * (px[1] - px[0]))
+        fail(ctx, "initial.taylor_green", tg.self(),
+             "needs a square period: [domain] periodic_x and periodic_y of one length");
+      if (c.solitary_wave)
+        fail(ctx, "initial.taylor_green", tg.self(),
+             "cannot be combined with [initial.solitary_wave]");
+      c.taylor_green = v;
+      tg.finish();
     }
     initial.finish();
   }
@@ -649,7 +701,11 @@ CaseFile read_case(const std::string& path, const std::vector<std::string>& over
   if (c.fluid_blocks.empty() && c.fluid_polygons.empty())
     fail(ctx, "fluid_block", nullptr,
          "the case defines no fluid ([[fluid_block]] or [[fluid_polygon]])");
-  if (c.walls.empty()) fail(ctx, "wall", nullptr, "the case defines no wall ([[wall]])");
+  // A domain periodic in both directions needs no wall (the Taylor-Green vortex).
+  const bool closed = !c.domain.periodic_x.empty() && !c.domain.periodic_y.empty();
+  if (c.walls.empty() && !closed)
+    fail(ctx, "wall", nullptr,
+         "the case defines no wall ([[wall]]; only a domain periodic in x and y may have none)");
   return c;
 }
 
@@ -737,13 +793,23 @@ toml::table case_to_table(const CaseFile& c, bool resolved_paths) {
                        {"clamp_negative_pressure", c.stabilisation.clamp_negative_pressure},
                        {"wall_guard", c.stabilisation.wall_guard},
                        {"wall_guard_distance", c.stabilisation.wall_guard_distance}});
+  if (c.domain.periodic()) {
+    toml::table domain;
+    for (auto [key, v] : {std::pair{"periodic_x", &c.domain.periodic_x},
+                          std::pair{"periodic_y", &c.domain.periodic_y}})
+      if (!v->empty()) domain.insert(key, toml::array{(*v)[0], (*v)[1]});
+    t.insert("domain", domain);
+  }
   toml::array blocks, polys, walls, probes, gauges;
   for (const auto& b : c.fluid_blocks)
     blocks.push_back(toml::table{{"min", pair(b.min)}, {"max", pair(b.max)}});
   for (const auto& p : c.fluid_polygons) polys.push_back(toml::table{{"points", pts(p.points)}});
-  for (const auto& w : c.walls)
-    walls.push_back(toml::table{
-        {"name", w.name}, {"points", pts(w.points)}, {"fluid_side", name_of(w.fluid_side)}});
+  for (const auto& w : c.walls) {
+    toml::table wall{
+        {"name", w.name}, {"points", pts(w.points)}, {"fluid_side", name_of(w.fluid_side)}};
+    if (w.velocity.x != 0.0 || w.velocity.y != 0.0) wall.insert("velocity", pair(w.velocity));
+    walls.push_back(std::move(wall));
+  }
   for (const auto& p : c.probes)
     probes.push_back(toml::table{{"name", p.name}, {"position", pair(p.position)}});
   for (const auto& g : c.force_gauges)
@@ -770,6 +836,9 @@ toml::table case_to_table(const CaseFile& c, bool resolved_paths) {
                                                  {"crest_x", w.crest_x},
                                                  {"still_water_level", w.still_water_level}}}});
   }
+  if (c.taylor_green)
+    t.insert("initial",
+             toml::table{{"taylor_green", toml::table{{"speed", c.taylor_green->speed}}}});
   {
     auto nums = [](const std::vector<double>& v) {
       toml::array a;

@@ -7,6 +7,7 @@
 #include <limits>
 #include <optional>
 
+#include "isph/cases/exact_solutions.hpp"
 #include "isph/cases/solitary_wave.hpp"
 #include "isph/kernel/cubic_spline.hpp"
 
@@ -112,6 +113,17 @@ BuiltCase build_case(const Case& c) {
     p.kind[i] = Kind::fluid;
     if (wave) p.velocity[i] = wave->velocity(fluid[i]);
   }
+  if (c.taylor_green) {  // [domain] is periodic in x and y with a square period (case_reader)
+    const TaylorGreenVortex tg{c.taylor_green->speed,
+                               c.domain.periodic_x[1] - c.domain.periodic_x[0],
+                               c.fluid.viscosity,
+                               c.fluid.rest_density,
+                               {c.domain.periodic_x[0], c.domain.periodic_y[0]}};
+    for (std::size_t i = 0; i < p.n_fluid; ++i) {
+      p.velocity[i] = tg.velocity(fluid[i], 0.0);
+      p.pressure[i] = tg.pressure(fluid[i], 0.0);
+    }
+  }
   for (std::size_t i = 0; i < p.n_wall; ++i) {
     const std::size_t k = p.first_wall() + i;
     p.position[k] = bset.wall_position[i];
@@ -119,6 +131,11 @@ BuiltCase build_case(const Case& c) {
     p.wall_normal[k] = bset.wall_normal[i];
     p.segment[k] = bset.wall_segment[i];
     p.wall_length[k] = bset.wall_length[i];
+    if (bset.wall_segment[i] >= 0)  // a sliding wall's velocity; corner particles stay at rest
+      p.velocity[k] =
+          c.walls[static_cast<std::size_t>(
+                      out.segments[static_cast<std::size_t>(bset.wall_segment[i])].wall)]
+              .velocity;
   }
   for (std::size_t i = 0; i < p.n_dummy; ++i) {
     const std::size_t k = p.first_dummy() + i;
@@ -127,6 +144,7 @@ BuiltCase build_case(const Case& c) {
     p.wall_normal[k] = bset.dummy_normal[i];
     p.segment[k] = bset.dummy_segment[i];
     p.owner[k] = static_cast<int>(p.first_wall()) + bset.dummy_owner[i];
+    p.velocity[k] = p.velocity[static_cast<std::size_t>(p.owner[k])];
   }
 
   // Mass: each particle stands for the square of its own spacing, scaled so that an

@@ -23,6 +23,7 @@ struct Case {
   PpeParams ppe;
   BoundaryParams boundary;
   StabilisationParams stabilisation;
+  DomainParams domain;
   std::vector<FluidBlock> fluid_blocks;
   std::vector<FluidPolygon> fluid_polygons;
   std::vector<WallSpec> walls;
@@ -30,6 +31,7 @@ struct Case {
   std::vector<ForceGaugeSpec> force_gauges;
   std::vector<WaveGaugeSpec> wave_gauges;
   std::optional<SolitaryWaveSpec> solitary_wave;  // [initial.solitary_wave]
+  std::optional<TaylorGreenSpec> taylor_green;    // [initial.taylor_green]
 
   double smoothing_length() const { return particles.h_over_spacing * particles.spacing; }
 };

@@ -9,10 +9,12 @@
 namespace isph {
 
 void NeighbourList::build(std::span<const Vec2> position, std::span<const std::uint8_t> active,
-                          std::size_t n_rows, double radius) {
+                          std::size_t n_rows, double radius, const Periodicity& periodicity) {
   radius_ = radius;
+  periodicity_ = periodicity;
+  const Periodicity& per = periodicity_;
   const std::size_t n = position.size();
-  const CellGrid grid(position, active, radius);
+  const CellGrid grid(position, active, radius, per);
   const std::size_t n_cells = grid.size();
 
   // Counting sort of particles into cells (stable, so the order is deterministic).
@@ -39,7 +41,7 @@ void NeighbourList::build(std::span<const Vec2> position, std::span<const std::u
     grid.for_each_adjacent(c, [&](int cell) {
       for (int k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
         const int b = cell_particles_[k];
-        if (norm2(pa - position[b]) < r2max) visit(b);
+        if (norm2(per.separation(pa, position[b])) < r2max) visit(b);
       }
     });
   };
@@ -80,10 +82,10 @@ bool NeighbourCache::ensure(std::span<const Vec2> position, std::span<const std:
     const double limit2 = 0.25 * skin_ * skin_;
     bool moved = false;
     for (std::size_t i = 0; i < position.size() && !moved; ++i)
-      moved = active[i] && norm2(position[i] - reference_[i]) > limit2;
+      moved = active[i] && norm2(periodicity_.separation(position[i], reference_[i])) > limit2;
     if (!moved) return false;
   }
-  list_.build(position, active, n_rows, support_ + skin_);
+  list_.build(position, active, n_rows, support_ + skin_, periodicity_);
   reference_.assign(position.begin(), position.end());
   valid_ = true;
   ++builds_;
@@ -92,7 +94,7 @@ bool NeighbourCache::ensure(std::span<const Vec2> position, std::span<const std:
 
 void NeighbourCache::restore(std::span<const Vec2> reference, std::span<const std::uint8_t> active,
                              std::size_t n_rows, long builds) {
-  list_.build(reference, active, n_rows, support_ + skin_);
+  list_.build(reference, active, n_rows, support_ + skin_, periodicity_);
   reference_.assign(reference.begin(), reference.end());
   valid_ = true;
   builds_ = builds;

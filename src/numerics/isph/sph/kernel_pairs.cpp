@@ -10,6 +10,7 @@ void KernelPairs::build(const NeighbourList& nbr, const CubicSpline& kernel,
                         std::span<double> density) {
   const std::size_t n = nbr.n_rows();
   const double support2 = kernel.support() * kernel.support();
+  const Periodicity& per = nbr.periodicity();
   const std::vector<int>& cap = nbr.offsets();
   // One pass writes each row's pairs at the start of its neighbour-list row (a list row holds
   // every candidate, so it has room), then the rows are packed to the front in order: the
@@ -19,6 +20,7 @@ void KernelPairs::build(const NeighbourList& nbr, const CubicSpline& kernel,
   if (neighbour_.size() < nbr.n_entries()) {
     neighbour_.resize(nbr.n_entries());
     factor_.resize(nbr.n_entries());
+    r_.resize(nbr.n_entries());
   }
   const bool with_density = !density.empty();
 #pragma omp parallel for schedule(static)
@@ -26,9 +28,11 @@ void KernelPairs::build(const NeighbourList& nbr, const CubicSpline& kernel,
     std::size_t k = static_cast<std::size_t>(cap[a]);
     double rho = 0.0;
     for (int b : nbr.of(a)) {
-      const double r2 = norm2(position[a] - position[b]);
+      const Vec2 r_ab = per.separation(position[a], position[b]);
+      const double r2 = norm2(r_ab);
       if (!(r2 < support2)) continue;
       neighbour_[k] = b;
+      r_[k] = r_ab;
       if (r2 > 0.0) {
         double w, f;
         kernel.value_and_factor(std::sqrt(r2), w, f);
@@ -50,6 +54,7 @@ void KernelPairs::build(const NeighbourList& nbr, const CubicSpline& kernel,
     if (from != to) {  // to < from: moving to the front never overwrites a row not yet moved
       std::copy_n(neighbour_.begin() + from, count, neighbour_.begin() + to);
       std::copy_n(factor_.begin() + from, count, factor_.begin() + to);
+      std::copy_n(r_.begin() + from, count, r_.begin() + to);
     }
     offsets_[a + 1] = to + count;
   }
