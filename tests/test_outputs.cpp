@@ -341,7 +341,9 @@ TEST(CleanStop, SecondSignalExitsAtOnce) {
   const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   ASSERT_TRUE(WIFEXITED(status)) << read_text(tmp / "log.txt");
   EXPECT_EQ(WEXITSTATUS(status), 130);
-  EXPECT_LT(seconds, 0.2);
+  // A clean stop would first end the step, which at this resolution takes seconds (7 s
+  // measured); 0.2 s was missed by 7 ms on a machine with a load average of 7 on 2 cores.
+  EXPECT_LT(seconds, 1.0);
   EXPECT_EQ(json_status(out / "run.json"), "running");  // the clean stop did not get to it
 }
 

@@ -329,7 +329,9 @@ TEST(SolverKeys, BadSolverRanksAreAnError) {
 // one: the distributed BoomerAMG coarsens each rank's rows on its own, so the iterates differ
 // and the runs agree to the solver tolerance, not bitwise. Measured on this case to 0.6 s
 // (712 steps, through the impact on the right wall): probe pressures within 1.4 Pa of each
-// other against a largest 40.2 kPa (3.5e-5), kinetic energy within 6.5e-6 relative.
+// other against a largest 40.2 kPa (3.5e-5), kinetic energy within 6.5e-6 relative, at the
+// tolerance 1e-8 the runs are given here (at the default 1e-6 the two runs part by 14.6 Pa,
+// 3.6e-4, more through the impact's chaos than through the ranks).
 TEST(SolverKeys, TwoSolverRanksGiveTheOneRankRun) {
   TempDir tmp;
   const fs::path file = fs::path(ISPH_SOURCE_DIR) / "cases" / "dambreak_lee2011.toml";
@@ -337,11 +339,11 @@ TEST(SolverKeys, TwoSolverRanksGiveTheOneRankRun) {
   std::vector<std::vector<std::pair<double, double>>> probe(2);
   for (int ranks : {1, 2}) {
     const fs::path out = tmp / ("out" + std::to_string(ranks));
-    const CommandResult r =
-        run_isph({"run", file.string(), "--out", out.string(), "--no-snapshots", "--set",
-                  "particles.spacing=0.02", "--set", "ppe.solver=hypre", "--set", "time.end=0.6",
-                  "--set", "ppe.solver_ranks=" + std::to_string(ranks)},
-                 tmp.path());
+    const CommandResult r = run_isph(
+        {"run", file.string(), "--out", out.string(), "--no-snapshots", "--set",
+         "particles.spacing=0.02", "--set", "ppe.solver=hypre", "--set", "time.end=0.6", "--set",
+         "ppe.tolerance=1e-8", "--set", "ppe.solver_ranks=" + std::to_string(ranks)},
+        tmp.path());
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const std::string json = read_text(out / "run.json");
     if (ranks == 2) {

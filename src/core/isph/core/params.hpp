@@ -64,7 +64,7 @@ struct PpeParams {
   int auto_crossover = 1500;  // auto: unknowns from which hypre is used (measured)
   bool amg_reuse = true;      // hypre: keep the AMG setup while it works
   int solver_ranks = 1;       // hypre: MPI ranks of the solve (workers spawned)
-  double tolerance = 1e-8;    // relative residual
+  double tolerance = 1e-6;    // relative residual (docs/performance.md, sixth round)
   int max_iterations = 2000;
   double eta_over_h = 0.1;  // eta = 0.1 h in Eq. 19
 
