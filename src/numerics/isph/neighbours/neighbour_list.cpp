@@ -34,14 +34,14 @@ void NeighbourList::build(std::span<const Vec2> position, std::span<const std::u
       cell_particles_[cell_fill_[particle_cell_[i]]++] = static_cast<int>(i);
 
   const double r2max = radius * radius;
-  auto for_each_candidate = [&](std::size_t a, auto&& visit) {
+  auto for_each_candidate = [&](std::size_t a, auto&& separation, auto&& visit) {
     const int c = particle_cell_[a];
     if (c < 0) return;
     const Vec2 pa = position[a];
     grid.for_each_adjacent(c, [&](int cell) {
       for (int k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
         const int b = cell_particles_[k];
-        if (norm2(per.separation(pa, position[b])) < r2max) visit(b);
+        if (norm2(separation(pa, position[b])) < r2max) visit(b);
       }
     });
   };
@@ -60,11 +60,18 @@ void NeighbourList::build(std::span<const Vec2> position, std::span<const std::u
     std::vector<int>& rows = thread_rows_[t];
     rows.clear();
     const std::size_t lo = n_rows * t / nt, hi = n_rows * (t + 1) / nt;
-    for (std::size_t a = lo; a < hi; ++a) {
-      const std::size_t start = rows.size();
-      for_each_candidate(a, [&](int b) { rows.push_back(b); });
-      row_count_[a] = static_cast<int>(rows.size() - start);
-    }
+    // The loop once for each kind of pair vector: a domain without periods pays nothing.
+    auto list_rows = [&](auto&& separation) {
+      for (std::size_t a = lo; a < hi; ++a) {
+        const std::size_t start = rows.size();
+        for_each_candidate(a, separation, [&](int b) { rows.push_back(b); });
+        row_count_[a] = static_cast<int>(rows.size() - start);
+      }
+    };
+    if (per.any())
+      list_rows([&per](Vec2 p, Vec2 q) { return per.separation(p, q); });
+    else
+      list_rows([](Vec2 p, Vec2 q) { return p - q; });
 #pragma omp barrier
 #pragma omp single
     {

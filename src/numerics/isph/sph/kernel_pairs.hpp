@@ -22,24 +22,23 @@ class KernelPairs {
   void build(const NeighbourList& nbr, const CubicSpline& kernel, std::span<const Vec2> position,
              std::span<const double> mass = {}, std::span<double> density = {});
 
-  std::size_t n_rows() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
-  std::size_t n_pairs() const {
-    return offsets_.empty() ? 0 : static_cast<std::size_t>(offsets_.back());
-  }
+  std::size_t n_rows() const { return begin_.size(); }
+  std::size_t n_pairs() const { return n_pairs_; }
   // Pairs of row a are k in [begin(a), end(a)), in the neighbour list's order, a itself
-  // included (with F = 0).
-  int begin(std::size_t a) const { return offsets_[a]; }
-  int end(std::size_t a) const { return offsets_[a + 1]; }
+  // included (with F = 0). A row's pairs lie where the neighbour list holds its candidates,
+  // so rows may have gaps between them.
+  int begin(std::size_t a) const { return begin_[a]; }
+  int end(std::size_t a) const { return end_[a]; }
   int neighbour(int k) const { return neighbour_[static_cast<std::size_t>(k)]; }
   double factor(int k) const { return factor_[static_cast<std::size_t>(k)]; }
   Vec2 r(int k) const { return r_[static_cast<std::size_t>(k)]; }
 
  private:
-  std::vector<int> offsets_;
+  std::vector<int> begin_, end_;
+  std::size_t n_pairs_ = 0;
   std::vector<int> neighbour_;
   std::vector<double> factor_;
   std::vector<Vec2> r_;
-  std::vector<int> row_count_;
 };
 
 }  // namespace isph

@@ -11,32 +11,39 @@ void shift_particles(const NeighbourList& nbr, const CubicSpline& kernel, Partic
   // leaves the decision at the support's edge to the test on r below.
   const double beyond2 = 1.0001 * kernel.support() * kernel.support();
   const Periodicity& per = nbr.periodicity();
+  // The loop once for each kind of pair vector: a domain without periods pays nothing.
+  auto shifts = [&](auto&& separation) {
 #pragma omp parallel for schedule(static)
-  for (std::size_t a = 0; a < p.n_fluid; ++a) {
-    shift[a] = {};
-    if (!p.active[a]) continue;
-    Vec2 grad_c;
-    bool near_surface = p.free_surface[a] != 0;
-    for (int b : nbr.of(a)) {
-      const Vec2 r_ab = per.separation(p.position[a], p.position[b]);
-      if (norm2(r_ab) > beyond2) continue;
-      const double r = norm(r_ab);
-      if (r >= kernel.support()) continue;
-      grad_c += (p.mass[b] / p.density[b]) * kernel.gradient(r_ab, r);
-      near_surface = near_surface || (p.free_surface[b] && p.kind[b] == Kind::fluid);
-    }
-    Vec2 dr = (-coefficient * h * norm(p.velocity[a]) * dt) * grad_c;
-    if (near_surface) {
-      const double g = norm(grad_c);
-      if (g > 0.0) {
-        const Vec2 n = (1.0 / g) * grad_c;
-        dr -= dot(dr, n) * n;
+    for (std::size_t a = 0; a < p.n_fluid; ++a) {
+      shift[a] = {};
+      if (!p.active[a]) continue;
+      Vec2 grad_c;
+      bool near_surface = p.free_surface[a] != 0;
+      for (int b : nbr.of(a)) {
+        const Vec2 r_ab = separation(p.position[a], p.position[b]);
+        if (norm2(r_ab) > beyond2) continue;
+        const double r = norm(r_ab);
+        if (r >= kernel.support()) continue;
+        grad_c += (p.mass[b] / p.density[b]) * kernel.gradient(r_ab, r);
+        near_surface = near_surface || (p.free_surface[b] && p.kind[b] == Kind::fluid);
       }
+      Vec2 dr = (-coefficient * h * norm(p.velocity[a]) * dt) * grad_c;
+      if (near_surface) {
+        const double g = norm(grad_c);
+        if (g > 0.0) {
+          const Vec2 n = (1.0 / g) * grad_c;
+          dr -= dot(dr, n) * n;
+        }
+      }
+      const double len = norm(dr);
+      if (len > max_shift) dr *= max_shift / len;
+      shift[a] = dr;
     }
-    const double len = norm(dr);
-    if (len > max_shift) dr *= max_shift / len;
-    shift[a] = dr;
-  }
+  };
+  if (per.any())
+    shifts([&per](Vec2 u, Vec2 v) { return per.separation(u, v); });
+  else
+    shifts([](Vec2 u, Vec2 v) { return u - v; });
   for (std::size_t a = 0; a < p.n_fluid; ++a) p.position[a] += shift[a];
 }
 
