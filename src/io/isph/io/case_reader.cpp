@@ -580,7 +580,7 @@ CaseFile read_case(const std::string& path, const std::vector<std::string>& over
     g.wall = t.string("wall");
     g.from = t.vec2("from");
     g.to = t.vec2("to");
-    g.width = t.positive("width", 1.0);
+    g.width = t.positive("width", g.width);
     distinct(t, g.name);
     c.force_gauges.push_back(g);
     t.finish();
@@ -627,21 +627,22 @@ CaseFile read_case(const std::string& path, const std::vector<std::string>& over
   }
   {
     TableReader t = top.table("report");
-    c.report.time_scale = t.positive("time_scale", 1.0);
-    c.report.time_label = t.string("time_label", std::string("t (s)"));
-    c.report.pressure_scale = t.positive("pressure_scale", 1.0);
-    c.report.pressure_label = t.string("pressure_label", std::string("p (Pa)"));
-    c.report.force_scale = t.positive("force_scale", 1.0);
-    c.report.force_label = t.string("force_label", std::string("F (N/m)"));
-    c.report.elevation_scale = t.positive("elevation_scale", 1.0);
-    c.report.elevation_label = t.string("elevation_label", std::string("eta (m)"));
+    c.report.time_scale = t.positive("time_scale", d.report.time_scale);
+    c.report.time_label = t.string("time_label", d.report.time_label);
+    c.report.pressure_scale = t.positive("pressure_scale", d.report.pressure_scale);
+    c.report.pressure_label = t.string("pressure_label", d.report.pressure_label);
+    c.report.force_scale = t.positive("force_scale", d.report.force_scale);
+    c.report.force_label = t.string("force_label", d.report.force_label);
+    c.report.elevation_scale = t.positive("elevation_scale", d.report.elevation_scale);
+    c.report.elevation_label = t.string("elevation_label", d.report.elevation_label);
     c.report.snapshot_times = t.numbers("snapshot_times");
     c.report.rms_window = t.numbers("rms_window");
     if (!c.report.rms_window.empty() &&
         (c.report.rms_window.size() != 2 || !(c.report.rms_window[1] > c.report.rms_window[0])))
       fail(ctx, "report.rms_window", t.node("rms_window"), "must be [t0, t1] with t1 > t0");
     c.report.snapshot_colour = t.choice<std::string>(
-        "snapshot_colour", {{"velocity", "velocity"}, {"pressure", "pressure"}}, "velocity");
+        "snapshot_colour", {{"velocity", "velocity"}, {"pressure", "pressure"}},
+        d.report.snapshot_colour);
     c.report.score_reference = t.string("score_reference", d.report.score_reference);
     if (const toml::node* n = t.node("score_windows")) {
       const toml::array* a = n->as_array();
@@ -673,8 +674,8 @@ CaseFile read_case(const std::string& path, const std::vector<std::string>& over
     r.probe = t.string("probe");
     r.time_column = t.column("time_column");
     r.value_column = t.column("value_column");
-    r.time_scale = t.number("time_scale", 1.0);
-    r.value_scale = t.number("value_scale", 1.0);
+    r.time_scale = t.number("time_scale", ReferenceSpec{}.time_scale);
+    r.value_scale = t.number("value_scale", ReferenceSpec{}.value_scale);
     r.resolved_file = resolve_reference(path, r.file);
     bool known = false;
     for (const auto& p : c.probes) known = known || p.name == r.probe;
