@@ -6,7 +6,8 @@
 //   verification_rates PROBLEM CASE.toml --spacings 0.04,0.02 [--sources density,mixed]
 //                      [--times 0.5,1.0] [--set key=value ...] [--csv FILE]
 //
-// PROBLEM is taylor_green, poiseuille, couette or hydrostatic. Exit 2 on bad arguments or input.
+// PROBLEM is taylor_green, poiseuille, couette, hydrostatic or elliptic_drop. Exit 2 on bad
+// arguments or input.
 #include <fmt/format.h>
 
 #include <cstdio>
@@ -37,10 +38,12 @@ std::vector<double> numbers(const std::string& s) {
 }
 
 int usage(const std::string& why) {
-  std::cerr << "verification_rates: " << why
-            << "\nusage: verification_rates taylor_green|poiseuille|couette|hydrostatic CASE.toml "
-               "--spacings DX1,DX2,... [--sources density,divergence,mixed] [--times T1,T2,...] "
-               "[--set key=value ...] [--csv FILE]\n";
+  std::cerr
+      << "verification_rates: " << why
+      << "\nusage: verification_rates taylor_green|poiseuille|couette|hydrostatic|elliptic_drop "
+         "CASE.toml "
+         "--spacings DX1,DX2,... [--sources density,divergence,mixed] [--times T1,T2,...] "
+         "[--set key=value ...] [--csv FILE]\n";
   return 2;
 }
 
@@ -53,7 +56,8 @@ int main(int argc, char** argv) {
       {"taylor_green", isph::Problem::taylor_green},
       {"poiseuille", isph::Problem::poiseuille},
       {"couette", isph::Problem::couette},
-      {"hydrostatic", isph::Problem::hydrostatic}};
+      {"hydrostatic", isph::Problem::hydrostatic},
+      {"elliptic_drop", isph::Problem::elliptic_drop}};
   if (!problems.count(args[0])) return usage("unknown problem '" + args[0] + "'");
   const isph::Problem problem = problems.at(args[0]);
   const std::string file = args[1];
@@ -86,12 +90,18 @@ int main(int argc, char** argv) {
   std::ofstream out;
   if (!csv.empty()) {
     out.open(csv);
-    out << "problem,source_term,spacing,time,error,energy_error,steps,fluid_particles,seconds\n";
+    out << "problem,source_term,spacing,time,error,energy_error,minor_error,pressure_error,steps,"
+           "fluid_particles,seconds\n";
   }
-  std::cout << fmt::format("| source term | dx | t | error | order |{} steps | particles | s |\n",
-                           problem == isph::Problem::taylor_green ? " KE error | order |" : "");
-  std::cout << fmt::format("|---|---|---|---|---|{}---|---|---|\n",
-                           problem == isph::Problem::taylor_green ? "---|---|" : "");
+  const bool drop = problem == isph::Problem::elliptic_drop;
+  const bool energy = problem == isph::Problem::taylor_green || drop;
+  // The elliptic drop's error is that of the semi-axis along y; its table adds the semi-axis
+  // along x, the centre pressure and the kinetic energy.
+  std::cout << fmt::format("| source term | dx | t | {} | order |{}{} steps | particles | s |\n",
+                           drop ? "b error" : "error", drop ? " a error | p_c error | order |" : "",
+                           energy ? " KE error | order |" : "");
+  std::cout << fmt::format("|---|---|---|---|---|{}{}---|---|---|\n", drop ? "---|---|---|" : "",
+                           energy ? "---|---|" : "");
   for (const auto& source : sources) {
     std::vector<isph::VerificationRun> runs;
     for (double dx : spacings) {
@@ -124,18 +134,22 @@ int main(int argc, char** argv) {
           return has_prev ? fmt::format("{:.2f}", isph::observed_order(prev_dx, e_prev, dx, e))
                           : std::string();
         };
-        std::string energy;
-        if (problem == isph::Problem::taylor_green)
-          energy = fmt::format(" {:.3e} | {} |", s.energy_error,
-                               order(s.energy_error, has_prev ? prev->samples[k].energy_error : 0));
+        const isph::ErrorSample none;
+        const isph::ErrorSample& before = has_prev ? prev->samples[k] : none;
+        std::string extra;
+        if (drop)
+          extra += fmt::format(" {:.3e} | {:.3e} | {} |", s.minor_error, s.pressure_error,
+                               order(s.pressure_error, before.pressure_error));
+        if (energy)
+          extra += fmt::format(" {:.3e} | {} |", s.energy_error,
+                               order(s.energy_error, before.energy_error));
         std::cout << fmt::format("| {} | {:.4g} | {:.4g} | {:.3e} | {} |{} {} | {} | {:.1f} |\n",
-                                 source, dx, s.time, s.error,
-                                 order(s.error, has_prev ? prev->samples[k].error : 0), energy,
+                                 source, dx, s.time, s.error, order(s.error, before.error), extra,
                                  run.steps, run.fluid_particles, run.seconds);
         if (out)
-          out << fmt::format("{},{},{:.6g},{:.6g},{:.6e},{:.6e},{},{},{:.2f}\n", args[0], source,
-                             dx, s.time, s.error, s.energy_error, run.steps, run.fluid_particles,
-                             run.seconds);
+          out << fmt::format("{},{},{:.6g},{:.6g},{:.6e},{:.6e},{:.6e},{:.6e},{},{},{:.2f}\n",
+                             args[0], source, dx, s.time, s.error, s.energy_error, s.minor_error,
+                             s.pressure_error, run.steps, run.fluid_particles, run.seconds);
       }
       std::cout.flush();
       if (out) out.flush();

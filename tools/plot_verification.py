@@ -30,7 +30,7 @@ def main():
     ap.add_argument("--out", required=True)
     ap.add_argument("--time", type=float, default=None)
     ap.add_argument("--title", default="")
-    ap.add_argument("--column", default="error", choices=["error", "energy_error"])
+    ap.add_argument("--column", default="error", choices=["error", "energy_error", "minor_error", "pressure_error"])
     a = ap.parse_args()
     rows = []
     for f in a.csv:

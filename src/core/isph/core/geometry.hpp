@@ -1,6 +1,7 @@
 #pragma once
 // What a case file says about its geometry and its measurements: fluid regions, walls,
-// probes, gauges and the initial solitary wave. Plain data.
+// probes, gauges and the initial flows (solitary wave, Taylor-Green vortex, elliptic drop).
+// Plain data.
 #include <string>
 #include <vector>
 
@@ -60,6 +61,15 @@ struct SolitaryWaveSpec {
 // v = -U cos(2 pi x/L) sin(2 pi y/L), p = rho0 U^2/4 (cos(4 pi x/L) + cos(4 pi y/L)).
 struct TaylorGreenSpec {
   double speed = 0.0;  // U, m/s
+};
+
+// Initial elliptic drop (Monaghan 1994): the fluid regions cut to the disc of radius R about
+// the centre c, with u = (-A0 (x - cx), A0 (y - cy)) and the exact pressure
+// p = rho0 A0^2/2 (R^2 - |x - c|^2). See cases/exact_solutions.hpp for how it evolves.
+struct EllipticDropSpec {
+  double a0 = 0.0;      // A0, 1/s
+  double radius = 0.0;  // R, m
+  Vec2 centre;
 };
 
 }  // namespace isph

@@ -115,12 +115,16 @@ struct StabilisationParams {
   double wall_guard_distance = 0.25;
 };
 
-// Periodic directions ([domain], docs/case-file.md): [lo, hi] of the period, empty where the
-// direction is not periodic.
+// [domain] (docs/case-file.md): the periodic directions ([lo, hi] of the period, empty where
+// the direction is not periodic) and the domain box.
 struct DomainParams {
   std::vector<double> periodic_x;
   std::vector<double> periodic_y;
+  // The box a fluid particle must stay in ([x, y] each, both or neither): leaving it is an
+  // escape. Empty: the initial particles' bounding box widened by 4 h.
+  std::vector<double> min, max;
   bool periodic() const { return !periodic_x.empty() || !periodic_y.empty(); }
+  bool has_box() const { return !min.empty(); }
 };
 
 }  // namespace isph

@@ -517,6 +517,18 @@ CaseFile read_case(const std::string& path, const std::vector<std::string>& over
     };
     c.domain.periodic_x = period("periodic_x");
     c.domain.periodic_y = period("periodic_y");
+    const toml::node* lo = t.node("min");
+    const toml::node* hi = t.node("max");
+    if (lo || hi) {
+      if (!lo || !hi)
+        fail(ctx, lo ? "domain.max" : "domain.min", t.self(),
+             "the domain box needs both min and max");
+      const Vec2 a = t.vec2("min"), b = t.vec2("max");
+      if (!(b.x > a.x && b.y > a.y))
+        fail(ctx, "domain.max", hi, "must exceed domain.min in x and y");
+      c.domain.min = {a.x, a.y};
+      c.domain.max = {b.x, b.y};
+    }
     t.finish();
   }
   for (auto& t : top.tables("fluid_block")) {
@@ -623,6 +635,29 @@ CaseFile read_case(const std::string& path, const std::vector<std::string>& over
       c.taylor_green = v;
       tg.finish();
     }
+    TableReader ed = initial.table("elliptic_drop");
+    if (ed.self()) {
+      EllipticDropSpec d;
+      d.a0 = ed.positive("a0");
+      d.radius = ed.positive("radius");
+      d.centre = ed.vec2("centre", Vec2{});
+      if (c.solitary_wave || c.taylor_green)
+        fail(ctx, "initial.elliptic_drop", ed.self(),
+             "cannot be combined with [initial.solitary_wave] or [initial.taylor_green]");
+      // The drop is a disc: some block must cover it, or the cut would leave another shape.
+      bool covered = false;
+      for (const FluidBlock& b : c.fluid_blocks)
+        covered =
+            covered || (b.min.x <= d.centre.x - d.radius && b.min.y <= d.centre.y - d.radius &&
+                        b.max.x >= d.centre.x + d.radius && b.max.y >= d.centre.y + d.radius);
+      if (!covered)
+        fail(ctx, "initial.elliptic_drop", ed.self(),
+             fmt::format("no [[fluid_block]] covers the disc of radius {:.6g} m about [{:.6g}, "
+                         "{:.6g}] (the fluid regions are cut to it)",
+                         d.radius, d.centre.x, d.centre.y));
+      c.elliptic_drop = d;
+      ed.finish();
+    }
     initial.finish();
   }
   {
@@ -701,11 +736,13 @@ CaseFile read_case(const std::string& path, const std::vector<std::string>& over
   if (c.fluid_blocks.empty() && c.fluid_polygons.empty())
     fail(ctx, "fluid_block", nullptr,
          "the case defines no fluid ([[fluid_block]] or [[fluid_polygon]])");
-  // A domain periodic in both directions needs no wall (the Taylor-Green vortex).
+  // A domain periodic in both directions needs no wall (the Taylor-Green vortex), nor does one
+  // with a box (the elliptic drop); otherwise a case without walls is most likely a mistake.
   const bool closed = !c.domain.periodic_x.empty() && !c.domain.periodic_y.empty();
-  if (c.walls.empty() && !closed)
+  if (c.walls.empty() && !closed && !c.domain.has_box())
     fail(ctx, "wall", nullptr,
-         "the case defines no wall ([[wall]]; only a domain periodic in x and y may have none)");
+         "the case defines no wall ([[wall]]; only a domain periodic in x and y, or one with a box "
+         "[domain] min and max, may have none)");
   return c;
 }
 
@@ -793,10 +830,11 @@ toml::table case_to_table(const CaseFile& c, bool resolved_paths) {
                        {"clamp_negative_pressure", c.stabilisation.clamp_negative_pressure},
                        {"wall_guard", c.stabilisation.wall_guard},
                        {"wall_guard_distance", c.stabilisation.wall_guard_distance}});
-  if (c.domain.periodic()) {
+  if (c.domain.periodic() || c.domain.has_box()) {
     toml::table domain;
     for (auto [key, v] : {std::pair{"periodic_x", &c.domain.periodic_x},
-                          std::pair{"periodic_y", &c.domain.periodic_y}})
+                          std::pair{"periodic_y", &c.domain.periodic_y},
+                          std::pair{"min", &c.domain.min}, std::pair{"max", &c.domain.max}})
       if (!v->empty()) domain.insert(key, toml::array{(*v)[0], (*v)[1]});
     t.insert("domain", domain);
   }
@@ -828,17 +866,21 @@ toml::table case_to_table(const CaseFile& c, bool resolved_paths) {
     for (const auto& g : c.wave_gauges) wg.push_back(toml::table{{"name", g.name}, {"x", g.x}});
     t.insert("wave_gauge", wg);
   }
+  toml::table initial;
   if (c.solitary_wave) {
     const auto& w = *c.solitary_wave;
-    t.insert("initial", toml::table{{"solitary_wave",
-                                     toml::table{{"height", w.height},
-                                                 {"depth", w.depth},
-                                                 {"crest_x", w.crest_x},
-                                                 {"still_water_level", w.still_water_level}}}});
+    initial.insert("solitary_wave", toml::table{{"height", w.height},
+                                                {"depth", w.depth},
+                                                {"crest_x", w.crest_x},
+                                                {"still_water_level", w.still_water_level}});
   }
-  if (c.taylor_green)
-    t.insert("initial",
-             toml::table{{"taylor_green", toml::table{{"speed", c.taylor_green->speed}}}});
+  if (c.taylor_green) initial.insert("taylor_green", toml::table{{"speed", c.taylor_green->speed}});
+  if (c.elliptic_drop) {
+    const auto& d = *c.elliptic_drop;
+    initial.insert("elliptic_drop",
+                   toml::table{{"a0", d.a0}, {"radius", d.radius}, {"centre", pair(d.centre)}});
+  }
+  if (!initial.empty()) t.insert("initial", initial);
   {
     auto nums = [](const std::vector<double>& v) {
       toml::array a;

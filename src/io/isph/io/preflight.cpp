@@ -10,6 +10,7 @@
 #include <fstream>
 #include <limits>
 #include <new>
+#include <numbers>
 #include <sstream>
 
 #include "isph/cases/builder.hpp"
@@ -93,6 +94,14 @@ ResourceEstimate estimate_resources(const Case& c) {
     const double k = std::sqrt(3.0 * w.height / (4.0 * w.depth * w.depth * w.depth));
     e.fluid += 2.0 * w.height / k / (dx * dx);
     box.y1 = std::max(box.y1, w.still_water_level + w.height);
+  }
+  if (c.elliptic_drop) {  // the regions are cut to the disc
+    const double r = c.elliptic_drop->radius;
+    e.fluid = std::min(e.fluid, std::numbers::pi * r * r / (dx * dx));
+  }
+  if (c.domain.has_box()) {
+    box.add({c.domain.min[0], c.domain.min[1]});
+    box.add({c.domain.max[0], c.domain.max[1]});
   }
   for (const auto& wall : c.walls) {
     for (std::size_t i = 0; i + 1 < wall.points.size(); ++i) {

@@ -83,6 +83,15 @@ BuiltCase build_case(const Case& c) {
     // [initial.solitary_wave]: the region is cut at, or extended up to, the wave surface.
     const std::vector<Vec2> lattice = wave ? apply_solitary_wave(*wave, region, dx) : region;
     for (Vec2 p : lattice) {
+      // [initial.elliptic_drop]: the region is cut to the disc.
+      if (c.elliptic_drop &&
+          norm(p - c.elliptic_drop->centre) >= c.elliptic_drop->radius * (1.0 - 1e-12))
+        continue;
+      if (c.domain.has_box() && !(p.x > c.domain.min[0] && p.x < c.domain.max[0] &&
+                                  p.y > c.domain.min[1] && p.y < c.domain.max[1]))
+        throw GeometryError(key, fmt::format("{} reaches outside the domain box [domain] min, max "
+                                             "(fluid particle at [{:.6g}, {:.6g}])",
+                                             key, p.x, p.y));
       if (inside_walls(out.segments, p, dx, lo, hi)) {
         fluid.push_back(p);
         ++kept;
@@ -122,6 +131,15 @@ BuiltCase build_case(const Case& c) {
     for (std::size_t i = 0; i < p.n_fluid; ++i) {
       p.velocity[i] = tg.velocity(fluid[i], 0.0);
       p.pressure[i] = tg.pressure(fluid[i], 0.0);
+    }
+  }
+  if (c.elliptic_drop) {
+    const EllipticDropSpec& d = *c.elliptic_drop;
+    const double rho0 = c.fluid.rest_density;
+    for (std::size_t i = 0; i < p.n_fluid; ++i) {
+      const Vec2 r = fluid[i] - d.centre;
+      p.velocity[i] = {-d.a0 * r.x, d.a0 * r.y};
+      p.pressure[i] = 0.5 * rho0 * d.a0 * d.a0 * (d.radius * d.radius - norm2(r));
     }
   }
   for (std::size_t i = 0; i < p.n_wall; ++i) {

@@ -32,6 +32,7 @@ struct Case {
   std::vector<WaveGaugeSpec> wave_gauges;
   std::optional<SolitaryWaveSpec> solitary_wave;  // [initial.solitary_wave]
   std::optional<TaylorGreenSpec> taylor_green;    // [initial.taylor_green]
+  std::optional<EllipticDropSpec> elliptic_drop;  // [initial.elliptic_drop]
 
   double smoothing_length() const { return particles.h_over_spacing * particles.spacing; }
 };

@@ -1,5 +1,6 @@
 #pragma once
 // Exact solutions of the verification cases (cases/verification/, docs/verification.md).
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -78,6 +79,52 @@ struct CouetteStartUp {
       u += 2.0 * speed / (n * pi) * (n % 2 ? -1.0 : 1.0) * std::sin(n * pi * y / L) * decay;
     }
     return u;
+  }
+};
+
+// The elliptic drop (Monaghan 1994, Sec. 5; Colagrossi & Landrini 2003): an inviscid drop,
+// a disc of radius R at t = 0, with no gravity and p = 0 on its surface, started with the
+// velocity u = (-A0 x, A0 y) about its centre. It stays an ellipse x^2/a^2 + y^2/b^2 <= 1 with
+//   u = (-A x, A y),  p = P (1 - x^2/a^2 - y^2/b^2),
+// and Euler's equations, Du/Dt = (A^2 - A') x = 2 P x/(rho a^2) and
+// Dv/Dt = (A^2 + A') y = 2 P y/(rho b^2), give
+//   a' = -A a,  b' = A b,  A' = A^2 (a^2 - b^2)/(a^2 + b^2),  P = rho A^2 a^2 b^2/(a^2 + b^2).
+// The area (a b = R^2) and the kinetic energy, rho pi a b A^2 (a^2 + b^2)/8, are invariants.
+// a(t)/R and b(t)/R depend on A0 t alone. Integrated with fourth-order Runge-Kutta.
+struct EllipticDrop {
+  double a0 = 100.0;  // A0, 1/s
+  double radius = 1.0;
+  double rest_density = 1000.0;
+
+  struct State {
+    double a = 0.0, b = 0.0, rate = 0.0;  // semi-axes along x and y, A
+    double centre_pressure = 0.0;         // P
+  };
+
+  State at(double t, int steps_per_unit = 20000) const {
+    struct Y {
+      double a, b, rate;
+    };
+    auto f = [](const Y& y) {
+      const double a2 = y.a * y.a, b2 = y.b * y.b;
+      return Y{-y.rate * y.a, y.rate * y.b, y.rate * y.rate * (a2 - b2) / (a2 + b2)};
+    };
+    auto axpy = [](const Y& y, double s, const Y& k) {
+      return Y{y.a + s * k.a, y.b + s * k.b, y.rate + s * k.rate};
+    };
+    Y y{radius, radius, a0};
+    // Steps of at most 1/(steps_per_unit A0): the solution changes on the scale 1/A0.
+    const int n = std::max(1, static_cast<int>(std::ceil(std::abs(a0 * t) * steps_per_unit)));
+    const double dt = t / n;
+    for (int i = 0; i < n; ++i) {
+      const Y k1 = f(y), k2 = f(axpy(y, dt / 2, k1)), k3 = f(axpy(y, dt / 2, k2)),
+              k4 = f(axpy(y, dt, k3));
+      y = {y.a + dt / 6 * (k1.a + 2 * k2.a + 2 * k3.a + k4.a),
+           y.b + dt / 6 * (k1.b + 2 * k2.b + 2 * k3.b + k4.b),
+           y.rate + dt / 6 * (k1.rate + 2 * k2.rate + 2 * k3.rate + k4.rate)};
+    }
+    const double a2 = y.a * y.a, b2 = y.b * y.b;
+    return {y.a, y.b, y.rate, rest_density * y.rate * y.rate * a2 * b2 / (a2 + b2)};
   }
 };
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "isph/core/particles.hpp"
+#include "isph/kernel/cubic_spline.hpp"
 
 namespace isph {
 
@@ -52,6 +53,50 @@ inline double fluid_kinetic_energy(const Particles& p) {
   for (std::size_t a = 0; a < p.n_fluid; ++a)
     if (p.active[a]) ke += 0.5 * p.mass[a] * norm2(p.velocity[a]);
   return ke;
+}
+
+// The centroid and second moments of the active fluid particles (equal weights): for a
+// uniformly filled ellipse of semi-axes a, b along x and y, <(x - xc)^2> = a^2/4 and
+// <(y - yc)^2> = b^2/4, so a = 2 sqrt(<(x - xc)^2>), b = 2 sqrt(<(y - yc)^2>).
+struct CloudMoments {
+  Vec2 centroid;
+  double xx = 0.0, yy = 0.0;
+  double semi_axis_x() const { return 2.0 * std::sqrt(xx); }
+  double semi_axis_y() const { return 2.0 * std::sqrt(yy); }
+};
+
+inline CloudMoments fluid_moments(const Particles& p) {
+  CloudMoments m;
+  long n = 0;
+  for (std::size_t a = 0; a < p.n_fluid; ++a)
+    if (p.active[a]) {
+      m.centroid += p.position[a];
+      ++n;
+    }
+  if (n == 0) return m;
+  m.centroid *= 1.0 / static_cast<double>(n);
+  for (std::size_t a = 0; a < p.n_fluid; ++a)
+    if (p.active[a]) {
+      const Vec2 r = p.position[a] - m.centroid;
+      m.xx += r.x * r.x;
+      m.yy += r.y * r.y;
+    }
+  m.xx /= static_cast<double>(n);
+  m.yy /= static_cast<double>(n);
+  return m;
+}
+
+// The fluid pressure at x, kernel-weighted and Shepard-normalised over the active fluid
+// particles within the support; 0 where none is.
+inline double fluid_pressure_at(const Particles& p, const CubicSpline& kernel, Vec2 x) {
+  double sum = 0.0, weight = 0.0;
+  for (std::size_t a = 0; a < p.n_fluid; ++a) {
+    if (!p.active[a]) continue;
+    const double w = kernel.value(norm(p.position[a] - x));
+    sum += w * p.pressure[a];
+    weight += w;
+  }
+  return weight > 0.0 ? sum / weight : 0.0;
 }
 
 }  // namespace isph

@@ -74,16 +74,22 @@ Simulation::Simulation(const Case& c, BuiltCase built)
     wave_gauges_.emplace_back(c.wave_gauges[i], i, segments_, c.particles.spacing,
                               c.smoothing_length());
 
-  // The domain: the walls' bounding box with a margin of a few smoothing lengths.
-  domain_lo_ = Vec2::all(std::numeric_limits<double>::max());
-  domain_hi_ = -domain_lo_;
-  for (Vec2 x : p_.position) {
-    domain_lo_ = min(domain_lo_, x);
-    domain_hi_ = max(domain_hi_, x);
+  // The domain: [domain] min and max, or else the initial particles' bounding box (walls and
+  // dummies included) with a margin of a few smoothing lengths.
+  if (c.domain.has_box()) {
+    domain_lo_ = {c.domain.min[0], c.domain.min[1]};
+    domain_hi_ = {c.domain.max[0], c.domain.max[1]};
+  } else {
+    domain_lo_ = Vec2::all(std::numeric_limits<double>::max());
+    domain_hi_ = -domain_lo_;
+    for (Vec2 x : p_.position) {
+      domain_lo_ = min(domain_lo_, x);
+      domain_hi_ = max(domain_hi_, x);
+    }
+    const Vec2 margin = Vec2::all(4.0 * c.smoothing_length());
+    domain_lo_ -= margin;
+    domain_hi_ += margin;
   }
-  const Vec2 margin = Vec2::all(4.0 * c.smoothing_length());
-  domain_lo_ -= margin;
-  domain_hi_ += margin;
 
   const std::size_t n = p_.size();
   state_.r_old.resize(n);

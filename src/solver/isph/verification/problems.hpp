@@ -23,13 +23,32 @@ namespace isph {
 //   block's top.
 // couette: start-up between a wall at rest at the fluid block's lower edge and one sliding at
 //   U (the [[wall]] named "top") at its upper edge; RMS velocity error over U.
-enum class Problem { taylor_green, poiseuille, couette, hydrostatic };
+// elliptic_drop: [initial.elliptic_drop]; the relative errors of the semi-axes along y (the
+//   one that grows, `error`) and x (`minor_error`) from the particles' second moments, of the
+//   pressure at their centroid (`pressure_error`) and of the kinetic energy, which the exact
+//   solution keeps (`energy_error`). The exact solution is that of a drop of the particles'
+//   own initial radius, sqrt(a b) of the moments at t = 0 (a lattice cut to a disc of radius R
+//   holds a little more or less than pi R^2: 0.3 % more radius at R/dx = 25).
+enum class Problem { taylor_green, poiseuille, couette, hydrostatic, elliptic_drop };
 
 struct ErrorSample {
   double time = 0.0;
   double error = 0.0;
-  double energy_error = 0.0;  // taylor_green only
+  double energy_error = 0.0;    // taylor_green and elliptic_drop
+  double minor_error = 0.0;     // elliptic_drop only
+  double pressure_error = 0.0;  // elliptic_drop only
 };
+
+// What a problem measures of the initial state.
+struct InitialState {
+  double kinetic_energy = 0.0;
+  double radius = 0.0;  // elliptic_drop: sqrt(a b) of the particles' moments
+};
+
+inline InitialState initial_state(const Simulation& sim) {
+  const CloudMoments m = fluid_moments(sim.particles());
+  return {fluid_kinetic_energy(sim.particles()), std::sqrt(m.semi_axis_x() * m.semi_axis_y())};
+}
 
 struct VerificationRun {
   std::vector<ErrorSample> samples;
@@ -38,7 +57,8 @@ struct VerificationRun {
   double seconds = 0.0;  // wall-clock
 };
 
-inline ErrorSample measure(const Simulation& sim, Problem problem, double ke0) {
+inline ErrorSample measure(const Simulation& sim, Problem problem, const InitialState& start) {
+  const double ke0 = start.kinetic_energy;
   const Case& c = sim.config();
   const Particles& p = sim.particles();
   ErrorSample s;
@@ -80,6 +100,17 @@ inline ErrorSample measure(const Simulation& sim, Problem problem, double ke0) {
           speed);
       break;
     }
+    case Problem::elliptic_drop: {
+      const EllipticDrop drop{c.elliptic_drop->a0, start.radius, c.fluid.rest_density};
+      const EllipticDrop::State want = drop.at(s.time);
+      const CloudMoments m = fluid_moments(p);
+      s.error = std::abs(m.semi_axis_y() - want.b) / want.b;
+      s.minor_error = std::abs(m.semi_axis_x() - want.a) / want.a;
+      const double pc = fluid_pressure_at(p, CubicSpline(c.smoothing_length()), m.centroid);
+      s.pressure_error = std::abs(pc - want.centre_pressure) / want.centre_pressure;
+      s.energy_error = std::abs(fluid_kinetic_energy(p) / ke0 - 1.0);
+      break;
+    }
     case Problem::hydrostatic: {
       const double top = c.fluid_blocks.at(0).max.y;
       const double rg = c.fluid.rest_density * norm(c.fluid.gravity);
@@ -96,14 +127,16 @@ inline VerificationRun run_verification(const Case& c, Problem problem,
                                         const std::vector<double>& times) {
   if (problem == Problem::taylor_green && !c.taylor_green)
     throw std::invalid_argument("the case has no [initial.taylor_green]");
+  if (problem == Problem::elliptic_drop && !c.elliptic_drop)
+    throw std::invalid_argument("the case has no [initial.elliptic_drop]");
   const auto t0 = std::chrono::steady_clock::now();
   Simulation sim(c);
-  const double ke0 = fluid_kinetic_energy(sim.particles());
+  const InitialState start = initial_state(sim);
   VerificationRun run;
   run.fluid_particles = sim.particles().n_fluid;
   for (double t : times) {
     while (sim.time() < t * (1.0 - 1e-12)) sim.step();
-    run.samples.push_back(measure(sim, problem, ke0));
+    run.samples.push_back(measure(sim, problem, start));
   }
   run.steps = sim.step_count();
   run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
