@@ -2,7 +2,7 @@
 # The convergence tables of docs/verification.md: each verification case at three spacings,
 # per source term, with its error against the exact solution (bench/verification_rates) and
 # a log-log plot (tools/plot_verification.py). One table per argument, all by default:
-#   bench/verification.sh [taylor_green] [poiseuille] [couette] [hydrostatic]
+#   bench/verification.sh [taylor_green] [poiseuille] [couette] [hydrostatic] [elliptic_drop]
 # Tables and CSVs go to $OUT (default results/verification), figures to docs/results/verification.
 set -euo pipefail
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -11,7 +11,7 @@ figs=$repo/docs/results/verification
 mkdir -p "$out" "$figs"
 rates=$repo/build/bench/verification_rates
 tables=("$@")
-((${#tables[@]})) || tables=(taylor_green poiseuille couette hydrostatic)
+((${#tables[@]})) || tables=(taylor_green poiseuille couette hydrostatic elliptic_drop)
 export OMP_NUM_THREADS=${OMP_NUM_THREADS:-1}
 for t in "${tables[@]}"; do
   case $t in
@@ -43,6 +43,21 @@ for t in "${tables[@]}"; do
         --times 1.0 --csv "$out/hydrostatic.csv" | tee "$out/hydrostatic.md"
       /usr/bin/python3 "$repo/tools/plot_verification.py" "$out/hydrostatic.csv" \
         --out "$figs/hydrostatic.png" --title "Still water: p L2 error against rho g (H - y), t = 1 s"
+      ;;
+    elliptic_drop)
+      drop=$repo/cases/verification/elliptic_drop.toml
+      times=0.002,0.004,0.006,0.008
+      "$rates" elliptic_drop "$drop" --sources mixed --spacings 0.04,0.02,0.01 --times $times \
+        --csv "$out/elliptic_drop_mixed.csv" | tee "$out/elliptic_drop_mixed.md"
+      "$rates" elliptic_drop "$drop" --sources density,divergence --spacings 0.04,0.02 --times $times \
+        --csv "$out/elliptic_drop.csv" | tee "$out/elliptic_drop.md"
+      # The usual kernel width, h = 1.3 dx: the drop's interior is marked free surface at the end.
+      "$rates" elliptic_drop "$drop" --spacings 0.04,0.02 --times $times \
+        --set particles.h_over_spacing=1.3 --csv "$out/elliptic_drop_h1.3.csv" |
+        tee "$out/elliptic_drop_h1.3.md"
+      /usr/bin/python3 "$repo/tools/plot_verification.py" "$out/elliptic_drop.csv" \
+        "$out/elliptic_drop_mixed.csv" --time 0.008 --out "$figs/elliptic_drop.png" \
+        --title "Elliptic drop, h = 2 dx: semi-axis b error at t = 0.008 s"
       ;;
     *) echo "unknown table $t" >&2; exit 2 ;;
   esac

@@ -81,4 +81,46 @@ TEST(Couette, StartUpProfileErrorFallsWhenSpacingHalves) {
                                   << r.fine.samples[0].error;
 }
 
+// The elliptic drop at R/25 (h = 2 dx) to t = 0.008 s, where b/a = 4: the errors measured with
+// bench/verification.sh (docs/verification.md), per source term, of the semi-axis along y,
+// that along x, and the centre pressure. Each bound is 1.5 times the measured value, room for
+// rounding differences between machines. With h = 1.3 dx the drop's interior is marked free
+// surface by then and the same run gives 7.5 % for the semi-axis along x and 50-100 % for the
+// centre pressure, so these bounds catch that.
+struct DropBound {
+  const char* source;
+  double major, minor, centre_pressure;
+};
+constexpr DropBound kDropMeasured[] = {{"density", 3.725e-3, 1.572e-3, 0.1608},
+                                       {"divergence", 2.139e-3, 5.050e-3, 0.1037},
+                                       {"mixed", 3.044e-3, 6.135e-3, 0.08061}};
+constexpr double kDropMargin = 1.5;
+constexpr double kDropTime = 0.008;
+
+TEST(EllipticDrop, SemiAxesAndCentrePressureWithinMeasuredBounds) {
+  for (const DropBound& m : kDropMeasured) {
+    const isph::VerificationRun run = isph::run_verification(
+        verification_case("elliptic_drop", {std::string("ppe.source_term=") + m.source}),
+        isph::Problem::elliptic_drop, {kDropTime});
+    const isph::ErrorSample& s = run.samples[0];
+    std::cout << m.source << ": b error " << s.error << ", a error " << s.minor_error
+              << ", centre pressure error " << s.pressure_error << " at t = " << s.time << "\n";
+    EXPECT_LT(s.error, kDropMargin * m.major) << m.source;
+    EXPECT_LT(s.minor_error, kDropMargin * m.minor) << m.source;
+    EXPECT_LT(s.pressure_error, kDropMargin * m.centre_pressure) << m.source;
+  }
+}
+
+// The semi-axis along y converges at about first order: at t = 0.008 s its error fell from R/25
+// to R/50 by 2.40 (density), 2.32 (divergence) and 2.47 (mixed). 1.8 (order 0.85), as for the
+// channel flows.
+constexpr double kDropRatio = 1.8;
+
+TEST(EllipticDrop, SemiMajorAxisErrorFallsWhenSpacingHalves) {
+  const Pair r = run_pair("elliptic_drop", isph::Problem::elliptic_drop, 0.04, {}, kDropTime);
+  const double ratio = r.coarse.samples[0].error / r.fine.samples[0].error;
+  EXPECT_GE(ratio, kDropRatio) << "error " << r.coarse.samples[0].error << " -> "
+                               << r.fine.samples[0].error;
+}
+
 }  // namespace
