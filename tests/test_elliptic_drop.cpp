@@ -31,7 +31,9 @@ TEST(EllipticDropExact, KeepsAreaAndEnergyAndMatchesTheQuadrature) {
                 1000.0 * s.rate * s.rate * s.a * s.a * s.b * s.b / (s.a * s.a + s.b * s.b), 1e-6);
     const int n = 2000;
     const double h = (1.0 - s.a) / n;
-    auto f = [](double x) { return std::sqrt(x * x + 1.0 / (x * x)) / (std::sqrt(2.0) * 100.0 * x); };
+    auto f = [](double x) {
+      return std::sqrt(x * x + 1.0 / (x * x)) / (std::sqrt(2.0) * 100.0 * x);
+    };
     double sum = f(s.a) + f(1.0);
     for (int i = 1; i < n; ++i) sum += (i % 2 ? 4.0 : 2.0) * f(s.a + i * h);
     EXPECT_NEAR(sum * h / 3.0, t, 1e-10) << t;
@@ -44,9 +46,9 @@ TEST(EllipticDropExact, KeepsAreaAndEnergyAndMatchesTheQuadrature) {
 }
 
 TEST(EllipticDropCase, BuildsTheDiscWithTheExactVelocityAndPressure) {
-  const isph::Case c = isph::read_case(kCase, {"initial.elliptic_drop.centre=[0.5, -0.25]",
-                                               "fluid_block.0.min=[-0.5, -1.25]",
-                                               "fluid_block.0.max=[1.5, 0.75]"});
+  const isph::Case c =
+      isph::read_case(kCase, {"initial.elliptic_drop.centre=[0.5, -0.25]",
+                              "fluid_block.0.min=[-0.5, -1.25]", "fluid_block.0.max=[1.5, 0.75]"});
   const isph::BuiltCase b = isph::build_case(c);
   const isph::Particles& p = b.particles;
   // The lattice points of the block strictly within R of the centre.
