@@ -287,7 +287,8 @@ RunWriter::RunWriter(const fs::path& dir, const Simulation& sim, const RunProgre
         std::find(snapshot_files_.begin(), snapshot_files_.end(), name) == snapshot_files_.end())
       fs::remove(e.path());
   }
-  write_pvd();
+  // A run without snapshots (--no-snapshots) has no particles.pvd, and gets none here.
+  if (!snapshot_files_.empty() || fs::exists(dir_ / "particles.pvd")) write_pvd();
 }
 
 void RunWriter::progress(RunProgress& into) const {
