@@ -82,12 +82,13 @@ add_library(isph_io
   src/io/isph/io/stop_request.cpp
   src/io/isph/io/checkpoint.cpp
   src/io/isph/io/resume.cpp
+  src/io/isph/io/json_reader.cpp
 )
 target_include_directories(isph_io PUBLIC src/io)
 target_compile_definitions(isph_io PUBLIC ISPH_VERSION="${PROJECT_VERSION}")
 target_link_libraries(isph_io PUBLIC isph_solver tomlplusplus::tomlplusplus)
 
-add_executable(isph app/main.cpp)
+add_executable(isph app/main.cpp app/study.cpp)
 target_link_libraries(isph PRIVATE isph_io CLI11::CLI11)
 target_compile_definitions(isph PRIVATE ISPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -28,6 +28,7 @@ add_executable(isph_validation_tests
   test_paper_cases.cpp
   test_defaults.cpp
   test_resume.cpp
+  test_study_resume.cpp
 )
 foreach(tests isph_unit_tests isph_validation_tests)
   target_link_libraries(${tests} PRIVATE isph_test_main isph_io GTest::gtest)

@@ -357,6 +357,18 @@ std::string polygon_defect(std::vector<Vec2> pts) {
   return "";
 }
 
+// The text of a case file as TOML; `source` names it in messages.
+toml::table parse_case_text(std::string_view text, const std::string& source) {
+  try {
+    return toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    if (e.source().begin.line == 0)
+      throw InputError(fmt::format("{}: cannot read the case file: {}", source, e.description()));
+    throw InputError(fmt::format("{}:{}:{}: {}", source, e.source().begin.line,
+                                 e.source().begin.column, e.description()));
+  }
+}
+
 // The case file as TOML. What is not a readable regular file is named as such: toml++ reads
 // a directory as an empty document (which then lacked `name`), and a FIFO would block.
 toml::table parse_case_file(const std::string& path) {
@@ -377,21 +389,12 @@ toml::table parse_case_file(const std::string& path) {
   text << in.rdbuf();
   if (in.bad())
     throw InputError(fmt::format("{}: cannot read the case file: {}", path, std::strerror(errno)));
-  try {
-    return toml::parse(text.str(), path);
-  } catch (const toml::parse_error& e) {
-    if (e.source().begin.line == 0)
-      throw InputError(fmt::format("{}: cannot read the case file: {}", path, e.description()));
-    throw InputError(fmt::format("{}:{}:{}: {}", path, e.source().begin.line,
-                                 e.source().begin.column, e.description()));
-  }
+  return parse_case_text(text.str(), path);
 }
 
-}  // namespace
-
-CaseFile read_case(const std::string& path, const std::vector<std::string>& overrides) {
+CaseFile read_case_table(toml::table root, const std::string& path,
+                         const std::vector<std::string>& overrides) {
   Context ctx{path, {}};
-  toml::table root = parse_case_file(path);
   for (const auto& o : overrides) apply_override(root, o, ctx);
 
   TableReader top(ctx, &root, "");
@@ -653,8 +656,20 @@ CaseFile read_case(const std::string& path, const std::vector<std::string>& over
   return c;
 }
 
+}  // namespace
+
+CaseFile read_case(const std::string& path, const std::vector<std::string>& overrides) {
+  return read_case_table(parse_case_file(path), path, overrides);
+}
+
+CaseFile read_case_text(std::string_view text, const std::string& source,
+                        const std::vector<std::string>& overrides) {
+  return read_case_table(parse_case_text(text, source), source, overrides);
+}
+
 InputError key_error(const std::string& file, const std::vector<std::string>& overrides,
-                     const std::string& key, const std::string& what) {
+                     const std::string& key, const std::string& what,
+                     std::optional<std::string_view> text) {
   // An override's key in the builder's notation: "probe.0.position" -> "probe[0].position".
   auto canonical = [](const std::string& dotted) {
     std::string out;
@@ -676,7 +691,7 @@ InputError key_error(const std::string& file, const std::vector<std::string>& ov
       return InputError(fmt::format("{}: --set {}: {}", file, set, what));
   }
   try {
-    const toml::table root = parse_case_file(file);
+    const toml::table root = text ? parse_case_text(*text, file) : parse_case_file(file);
     if (const toml::node* n = root.at_path(key).node(); n && n->source().begin.line > 0)
       return InputError(fmt::format("{}:{}: {}: {}", file, n->source().begin.line, key, what));
   } catch (const InputError&) {

@@ -2,7 +2,9 @@
 // Case files (TOML) -> Case, with every error naming the file, the line and the key.
 #include <toml++/toml.h>
 
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "isph/core/errors.hpp"
@@ -15,12 +17,19 @@ namespace isph {
 // "probe.0.position=[1.6,0.03]"). Unknown keys are errors, so a typo never goes unnoticed.
 CaseFile read_case(const std::string& path, const std::vector<std::string>& overrides = {});
 
+// The same from the text of a case file held in memory; `source` stands for its path in
+// messages and as the place [[reference]] files are looked for from.
+CaseFile read_case_text(std::string_view text, const std::string& source,
+                        const std::vector<std::string>& overrides = {});
+
 // Bad input found after reading, by the particle builder or the memory check, at `key` (a
 // path as they name it: "fluid_block[0]", "wave_gauge[2]", "particles.spacing"). The message
 // names the file and the key's line there, or the --set option that gave the key its value:
-// "case.toml:12: fluid_block[0]: what" or "case.toml: --set particles.spacing: what".
+// "case.toml:12: fluid_block[0]: what" or "case.toml: --set particles.spacing: what". With
+// `text`, the case file is that text (read_case_text) rather than the file.
 InputError key_error(const std::string& file, const std::vector<std::string>& overrides,
-                     const std::string& key, const std::string& what);
+                     const std::string& key, const std::string& what,
+                     std::optional<std::string_view> text = std::nullopt);
 
 // The case with every default filled in, as a TOML table (for run.json and `isph check`).
 // With resolved_paths, each [[reference]] also carries the absolute path found at read time

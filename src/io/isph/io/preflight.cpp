@@ -158,10 +158,13 @@ std::string format_bytes(double bytes) {
   return fmt::format("{:.{}f} {}", bytes, bytes < 10.0 && u > 0 ? 1 : 0, units[u]);
 }
 
-PreparedCase prepare_case(const std::string& file, const std::vector<std::string>& overrides,
-                          double memory_bytes) {
+namespace {
+
+PreparedCase prepare(CaseFile config, const std::string& file,
+                     const std::vector<std::string>& overrides, double memory_bytes,
+                     std::optional<std::string_view> text) {
   PreparedCase prepared;
-  prepared.config = read_case(file, overrides);
+  prepared.config = std::move(config);
   const Case& c = prepared.config;
   const ResourceEstimate& e = prepared.estimate = estimate_resources(c);
   prepared.available_bytes = memory_bytes >= 0.0 ? memory_bytes : available_memory_bytes();
@@ -169,7 +172,8 @@ PreparedCase prepare_case(const std::string& file, const std::vector<std::string
   // Every comparison is written so that NaN (a geometry whose size overflowed) refuses.
   auto refuse = [&](const std::string& why) -> void {
     throw key_error(file, overrides, "particles.spacing",
-                    fmt::format("{} Use a larger particles.spacing (or a smaller geometry).", why));
+                    fmt::format("{} Use a larger particles.spacing (or a smaller geometry).", why),
+                    text);
   };
   if (!(e.neighbour_cells <= kIntLimit))
     refuse(fmt::format(
@@ -199,7 +203,7 @@ PreparedCase prepare_case(const std::string& file, const std::vector<std::string
   try {
     prepared.simulation = std::make_unique<Simulation>(c);
   } catch (const GeometryError& g) {
-    throw key_error(file, overrides, g.key, g.what());
+    throw key_error(file, overrides, g.key, g.what(), text);
   } catch (const std::bad_alloc&) {
     refuse(
         fmt::format("building the particles ran out of memory (estimated {} for about "
@@ -207,6 +211,18 @@ PreparedCase prepare_case(const std::string& file, const std::vector<std::string
                     format_bytes(e.bytes), e.particles(), format_bytes(prepared.available_bytes)));
   }
   return prepared;
+}
+
+}  // namespace
+
+PreparedCase prepare_case(const std::string& file, const std::vector<std::string>& overrides,
+                          double memory_bytes) {
+  return prepare(read_case(file, overrides), file, overrides, memory_bytes, std::nullopt);
+}
+
+PreparedCase prepare_case_text(std::string_view text, const std::string& source,
+                               const std::vector<std::string>& overrides, double memory_bytes) {
+  return prepare(read_case_text(text, source, overrides), source, overrides, memory_bytes, text);
 }
 
 }  // namespace isph

@@ -5,6 +5,7 @@
 // the line). Every refusal is an InputError (exit code 2).
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "isph/cases/case.hpp"
@@ -62,5 +63,10 @@ struct PreparedCase {
 // indices, and builds it. Throws InputError.
 PreparedCase prepare_case(const std::string& file, const std::vector<std::string>& overrides,
                           double memory_bytes = -1.0);
+
+// The same for the text of a case file held in memory (read_case_text), `source` naming it.
+PreparedCase prepare_case_text(std::string_view text, const std::string& source,
+                               const std::vector<std::string>& overrides,
+                               double memory_bytes = -1.0);
 
 }  // namespace isph

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cstdio>
 #include <fstream>
 #include <regex>
@@ -34,8 +35,11 @@ std::string value_text(const toml::node* node) {
   return text;
 }
 
-// The pid of an isph process that run.json says is running the folder now, or 0: two runs
-// writing one folder would interleave their rows.
+// Keys that only decide when the run stops: a resumed run may move them (to extend a run).
+bool may_change(const std::string& key) { return key == "time.end" || key == "time.max_steps"; }
+
+}  // namespace
+
 long live_run(const fs::path& run_json) {
   std::ifstream in(run_json);
   std::stringstream text;
@@ -45,17 +49,21 @@ long live_run(const fs::path& run_json) {
   if (!std::regex_search(json, status, std::regex(R"re("status"\s*:\s*"running")re")) ||
       !std::regex_search(json, pid, std::regex(R"re("pid"\s*:\s*([0-9]+))re")))
     return 0;
-  const long id = std::stol(pid[1].str());
-  if (id == static_cast<long>(::getpid())) return 0;
-  std::ifstream comm(fmt::format("/proc/{}/comm", id));  // a killed run's pid may be reused
-  std::string name;
-  return comm && std::getline(comm, name) && name == "isph" ? id : 0;
+  long id = 0;
+  const std::string digits = pid[1].str();
+  if (std::from_chars(digits.data(), digits.data() + digits.size(), id).ec != std::errc() ||
+      id == static_cast<long>(::getpid()))
+    return 0;
+  // A killed run's pid may be reused, and a killed run whose parent is gone may stay a zombie
+  // until its new parent reaps it: only a live process named isph counts.
+  std::ifstream stat(fmt::format("/proc/{}/stat", id));
+  std::string line;
+  if (!stat || !std::getline(stat, line)) return 0;
+  const auto open = line.find('('), close = line.rfind(')');
+  if (open == std::string::npos || close == std::string::npos || close + 2 >= line.size()) return 0;
+  const char state = line[close + 2];
+  return line.substr(open + 1, close - open - 1) == "isph" && state != 'Z' && state != 'X' ? id : 0;
 }
-
-// Keys that only decide when the run stops: a resumed run may move them (to extend a run).
-bool may_change(const std::string& key) { return key == "time.end" || key == "time.max_steps"; }
-
-}  // namespace
 
 std::vector<std::string> changed_keys(const toml::table& was, const toml::table& now,
                                       const std::string& prefix) {

@@ -31,6 +31,11 @@ struct ResumedRun {
 ResumedRun prepare_resume(const std::filesystem::path& dir,
                           const std::vector<std::string>& extra_overrides);
 
+// The pid of a live isph process that `json` (a run.json or study.json) says is running the
+// folder now, or 0: two runs writing one folder would interleave their rows. A pid that is
+// not isph (reused) or a zombie does not count.
+long live_run(const std::filesystem::path& json);
+
 // The dotted keys whose values differ between two resolved configurations (case_to_table),
 // each as "key: was A, now B"; arrays of tables are compared whole, under their own key.
 std::vector<std::string> changed_keys(const toml::table& was, const toml::table& now,
