@@ -10,6 +10,7 @@ endif()
 
 option(ISPH_BUILD_TESTS "Build the test suite" ON)
 option(ISPH_BUILD_BENCH "Build the benchmarks" ON)
+option(ISPH_BUILD_FUZZ "Build the libFuzzer target (clang only; bench/fuzz.sh)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
@@ -94,6 +95,10 @@ target_compile_definitions(isph PRIVATE ISPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 if(ISPH_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+
+if(ISPH_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 if(ISPH_BUILD_TESTS)

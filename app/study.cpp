@@ -400,9 +400,8 @@ int run_study(Study& s, bool no_report) {
 // ---- reading a study back ----------------------------------------------------------------
 
 [[noreturn]] void bad_record(const fs::path& json, const std::string& key) {
-  throw InputError(
-      fmt::format("{}: {}: missing or of the wrong type; not a study that isph wrote",
-                  json.string(), key));
+  throw InputError(fmt::format("{}: {}: missing or of the wrong type; not a study that isph wrote",
+                               json.string(), key));
 }
 
 std::vector<std::string> strings(const toml::node* node, const fs::path& json,
@@ -423,8 +422,8 @@ Study read_study(const fs::path& dir) {
   const fs::path json = dir / "study.json";
   const toml::table j = read_json_file(json.string());
   if (j["kind"].value<std::string>() != "study")
-    throw InputError(fmt::format("{}: not a study record (its \"kind\" is not \"study\")",
-                                 json.string()));
+    throw InputError(
+        fmt::format("{}: not a study record (its \"kind\" is not \"study\")", json.string()));
   Study s;
   s.dir = dir;
   const auto file = j["case_file"].value<std::string>();
@@ -446,8 +445,8 @@ Study read_study(const fs::path& dir) {
     if (!name || !plain_name(*name) || v.at_path("dir").value<std::string>() != name)
       bad_record(json, key + ".name");
     if (!term || !theta) bad_record(json, key + ".source_term");
-    Variant x = make_variant(*name, strings(v.at_path("sets").node(), json, key + ".sets"),
-                             *term, *theta);
+    Variant x =
+        make_variant(*name, strings(v.at_path("sets").node(), json, key + ".sets"), *term, *theta);
     x.seconds = v.at_path("wall_clock_seconds").value<double>().value_or(0.0);
     s.variants.push_back(std::move(x));
   }
@@ -468,10 +467,10 @@ Study read_study(const fs::path& dir) {
   if (!changed.empty()) {
     std::string list;
     for (const auto& c : changed) list += "\n  " + c;
-    throw InputError(fmt::format(
-        "--resume {}: the case ({} with the study's --set) no longer resolves to the "
-        "configuration the study ran with:{}",
-        dir.string(), s.file, list));
+    throw InputError(
+        fmt::format("--resume {}: the case ({} with the study's --set) no longer resolves to the "
+                    "configuration the study ran with:{}",
+                    dir.string(), s.file, list));
   }
   return s;
 }
@@ -554,13 +553,12 @@ int study(const std::string& file, const std::string& out, const std::vector<std
 int resume_study(const std::string& out, const StudyOptions& options) {
   const fs::path dir(out);
   std::error_code ec;
-  if (!fs::is_directory(dir, ec))
-    throw InputError(fmt::format("--resume {}: no such folder", out));
+  if (!fs::is_directory(dir, ec)) throw InputError(fmt::format("--resume {}: no such folder", out));
   if (!fs::exists(dir / "study.json", ec))
-    throw InputError(fmt::format(
-        "--resume {}: not a study folder (no study.json){}", out,
-        fs::exists(dir / "run.json", ec) ? "; it holds a run: isph run --resume continues that"
-                                         : ""));
+    throw InputError(fmt::format("--resume {}: not a study folder (no study.json){}", out,
+                                 fs::exists(dir / "run.json", ec)
+                                     ? "; it holds a run: isph run --resume continues that"
+                                     : ""));
   if (const long pid = live_run(dir / "study.json"))
     throw InputError(fmt::format(
         "--resume {}: the study there is still going on (isph, pid {}); stop it first", out, pid));
@@ -568,8 +566,8 @@ int resume_study(const std::string& out, const StudyOptions& options) {
   for (const auto& v : s.variants)
     if (const long pid = live_run(dir / v.name / "run.json"))
       throw InputError(fmt::format(
-          "--resume {}: the run of variant {} is still going on (isph, pid {}); stop it first",
-          out, v.name, pid));
+          "--resume {}: the run of variant {} is still going on (isph, pid {}); stop it first", out,
+          v.name, pid));
   check_variants(s);
   if (options.no_snapshots) s.snapshots = false;
   if (options.jobs >= 1) s.jobs = options.jobs;

@@ -16,6 +16,7 @@ add_executable(isph_unit_tests
   test_preflight.cpp
   test_stages.cpp
   test_docs.cpp
+  test_readers.cpp
 )
 # `ctest -L validation`: whole cases run to a time, the solvers on real systems, and the
 # `isph` binary (command line, outputs, signals, bad input).

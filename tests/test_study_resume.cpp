@@ -51,9 +51,8 @@ long rows(const fs::path& csv) {
 std::string json_string(const fs::path& json, const std::string& key) {
   std::smatch m;
   const std::string text = read_text(json);
-  return std::regex_search(text, m, std::regex("\"" + key + "\"\\s*:\\s*\"([^\"]*)\""))
-             ? m[1].str()
-             : "";
+  return std::regex_search(text, m, std::regex("\"" + key + "\"\\s*:\\s*\"([^\"]*)\"")) ? m[1].str()
+                                                                                        : "";
 }
 
 long json_pid(const fs::path& json) {
@@ -74,10 +73,14 @@ bool gone(long pid) {
 }
 
 std::vector<std::string> study_args(const fs::path& case_file, const fs::path& out) {
-  return {"study",   case_file.string(),          "--out",  out.string(),
-          "--jobs",  "1",                         "--set",  "particles.spacing=0.05",
-          "--set",   "time.end=1.0",              "--set",  "time.checkpoint_interval=0.02",
-          "--set",   "time.output_interval=0.1",  "--no-snapshots", "--no-report"};
+  return {"study",          case_file.string(),
+          "--out",          out.string(),
+          "--jobs",         "1",
+          "--set",          "particles.spacing=0.05",
+          "--set",          "time.end=1.0",
+          "--set",          "time.checkpoint_interval=0.02",
+          "--set",          "time.output_interval=0.1",
+          "--no-snapshots", "--no-report"};
 }
 
 TEST(StudyResume, StoppedAndKilledStudyResumedGivesTheCsvOfAWholeStudy) {
@@ -136,8 +139,7 @@ TEST(StudyResume, StoppedAndKilledStudyResumedGivesTheCsvOfAWholeStudy) {
   // Resumed again, to the end, with the report this time.
   const CommandResult r = run_isph({"study", "--resume", parts.string()}, tmp.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.err.find("2 variants kept, 1 resumed, 0 started afresh"), std::string::npos)
-      << r.err;
+  EXPECT_NE(r.err.find("2 variants kept, 1 resumed, 0 started afresh"), std::string::npos) << r.err;
   EXPECT_EQ(json_string(parts / "study.json", "status"), "completed");
   EXPECT_TRUE(fs::exists(parts / "report.html"));
   for (const char* v : kVariants) {
@@ -157,8 +159,7 @@ TEST(StudyResume, StoppedAndKilledStudyResumedGivesTheCsvOfAWholeStudy) {
   write_text(case_file, text);
   const CommandResult changed = run_isph({"study", "--resume", parts.string()}, tmp.path());
   EXPECT_EQ(changed.exit_code, 2) << changed.err;
-  EXPECT_NE(changed.err.find("\n  fluid.viscosity: was 9.99"), std::string::npos)
-      << changed.err;
+  EXPECT_NE(changed.err.find("\n  fluid.viscosity: was 9.99"), std::string::npos) << changed.err;
   EXPECT_TRUE(fs::exists(parts / "report.html"));
 }
 
