@@ -186,6 +186,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (*run_cmd || *study_cmd) isph::install_stop_handlers();
+    if (*run_cmd) isph::app::follow_study();
     if (*run_cmd && !resume_dir.empty()) return resume(resume_dir, sets, no_snapshots);
     if (*run_cmd && (case_file.empty() || out_dir.empty()))
       throw isph::InputError("isph run: give a case file and --out DIR, or --resume DIR");

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -37,6 +38,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
+constexpr const char* kStudyPidVariable = "ISPH_STUDY_PID";
+
 // The report script: $ISPH_TOOLS_DIR, then tools/ beside the build folder or the install
 // prefix, then the source tree this binary was built from.
 fs::path find_tool(const std::string& name) {
@@ -66,15 +69,18 @@ std::string python() {
 // Starts a child with its output in `log` (appending) and OMP_NUM_THREADS=1 when asked. With
 // own_group the child leads a process group of its own, so a Ctrl-C at the terminal reaches
 // only this process, which passes it on once (a second SIGINT would stop a run at once).
+// A variant (own_group) gets ISPH_STUDY_PID, for follow_study.
 pid_t spawn(const std::vector<std::string>& args, const fs::path& log, bool single_thread,
             bool own_group = false) {
   std::vector<std::string> env_store;
   for (char** e = environ; *e; ++e) {
     const std::string kv(*e);
     if (single_thread && kv.rfind("OMP_NUM_THREADS=", 0) == 0) continue;
+    if (kv.rfind(kStudyPidVariable + std::string("="), 0) == 0) continue;
     env_store.push_back(kv);
   }
   if (single_thread) env_store.push_back("OMP_NUM_THREADS=1");
+  if (own_group) env_store.push_back(fmt::format("{}={}", kStudyPidVariable, ::getpid()));
   std::vector<char*> argv, envp;
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
@@ -485,6 +491,14 @@ bool run_completed(const fs::path& vdir) {
 }
 
 }  // namespace
+
+void follow_study() {
+  const char* env = std::getenv(kStudyPidVariable);
+  if (!env) return;
+  const long study = std::atol(env);
+  ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (study > 0 && static_cast<long>(::getppid()) != study) ::raise(SIGTERM);  // gone already
+}
 
 int run_report(const std::string& dir) {
   const fs::path script = find_tool("study_report.py");

@@ -28,6 +28,12 @@ int study(const std::string& file, const std::string& out, const std::vector<std
 // With no_snapshots unset, the study's own choice (recorded) holds.
 int resume_study(const std::string& dir, const StudyOptions& options);
 
+// In a variant's `isph run` (started by a study, which sets ISPH_STUDY_PID): a SIGTERM when
+// the study ends without stopping it first, e.g. killed (Linux's parent-death signal), so
+// that the run stops cleanly, with a checkpoint, rather than go on unwatched. Call after
+// install_stop_handlers.
+void follow_study();
+
 // Runs tools/study_report.py on a run or study folder. Returns the exit code.
 int run_report(const std::string& dir);
 

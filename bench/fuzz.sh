@@ -7,6 +7,7 @@
 # build-fuzz/artifacts/ and this script exits non-zero.
 #   bench/fuzz.sh            # 100,000 inputs
 #   bench/fuzz.sh 20000 -seed=1   # N inputs; further arguments go to libFuzzer
+#   bench/fuzz.sh 1000000 -max_total_time=1800   # at most N inputs or 30 minutes
 # Re-run one input: build-fuzz/fuzz/fuzz_case build-fuzz/artifacts/crash-...
 set -euo pipefail
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -46,4 +47,4 @@ start=$(date +%s)
 build-fuzz/fuzz/fuzz_case -runs="$runs" -max_len=16384 -timeout=10 -rss_limit_mb=2048 \
   -dict=build-fuzz/case.dict -artifact_prefix="$artifacts/" -print_final_stats=1 "$@" \
   "$corpus" "$seeds"
-echo "fuzz.sh: $runs inputs in $(($(date +%s) - start)) s, no finding"
+echo "fuzz.sh: no finding in $(($(date +%s) - start)) s (inputs run: stat::number_of_executed_units above)"

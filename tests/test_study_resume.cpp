@@ -1,6 +1,6 @@
-// `isph study --resume DIR`: a study stopped by SIGTERM, resumed, killed with SIGKILL (it and
-// its running variant) and resumed again ends with the CSV files of a study never stopped,
-// timing columns apart; a folder that holds no study, and a changed case, are refused.
+// `isph study --resume DIR`: a study stopped by SIGTERM, resumed, killed with SIGKILL (its
+// running variant then stops by itself) and resumed again ends with the CSV files of a study never
+// stopped, timing columns apart; a folder that holds no study, and a changed case, are refused.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -117,8 +117,9 @@ TEST(StudyResume, StoppedAndKilledStudyResumedGivesTheCsvOfAWholeStudy) {
   EXPECT_EQ(json_string(parts / "divergence" / "run.json", "status"), "interrupted");
   EXPECT_FALSE(fs::exists(parts / "mixed"));
 
-  // Resumed: density kept, divergence resumed, mixed started; killed (the study, then its
-  // running variant) while mixed runs, past a checkpoint.
+  // Resumed: density kept, divergence resumed, mixed started; the study killed with SIGKILL
+  // while mixed runs, past a checkpoint. Its running variant sees the study gone and stops
+  // as at a SIGTERM.
   const long second_stop = at(random);
   pid = start_isph({"study", "--resume", parts.string()}, tmp / "log2.txt");
   ASSERT_GT(pid, 0);
@@ -126,7 +127,6 @@ TEST(StudyResume, StoppedAndKilledStudyResumedGivesTheCsvOfAWholeStudy) {
   reached = wait_until([&] { return fs::exists(mixed) && rows(mixed) >= second_stop; }, 60.0);
   const long child = json_pid(parts / "mixed" / "run.json");
   kill(pid, SIGKILL);
-  if (child > 0) kill(static_cast<pid_t>(child), SIGKILL);
   status = wait_for(pid, 20.0);
   const std::string log2 = read_text(tmp / "log2.txt");
   ASSERT_TRUE(reached) << log2;
@@ -135,6 +135,8 @@ TEST(StudyResume, StoppedAndKilledStudyResumedGivesTheCsvOfAWholeStudy) {
   EXPECT_NE(log2.find("1 variants kept, 1 resumed, 1 started afresh"), std::string::npos) << log2;
   ASSERT_TRUE(wait_until([&] { return gone(child); }, 20.0));
   EXPECT_EQ(json_string(parts / "study.json", "status"), "running");  // as the kill left it
+  EXPECT_EQ(json_string(parts / "mixed" / "run.json", "status"), "interrupted")
+      << read_text(parts / "mixed" / "log.txt");
 
   // Resumed again, to the end, with the report this time.
   const CommandResult r = run_isph({"study", "--resume", parts.string()}, tmp.path());
