@@ -38,6 +38,20 @@ constexpr double kMemoryBudget = 300e6;
 constexpr int kMutationsPerCase = 200;
 constexpr double kSecondsPerMutation = 20.0;  // the watchdog's limit for one mutation
 
+// AddressSanitizer (bench/sanitize.sh) reserves terabytes of shadow address space at start,
+// which no `ulimit -v` leaves it: there the mutations go through the reader only.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAddressSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kAddressSanitizer = true;
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+
 // What is being tried, for the crash handler and the watchdog (written before each try).
 char g_current[8192];
 
@@ -530,7 +544,7 @@ TEST(InputRobustness, RandomMutationsOfTheShippedCases) {
       // Every 25th mutation also goes through the binary: exit code 0 or 2 (with a message).
       // Under an address-space limit of 2 GB, which the memory estimate honours like a small
       // machine (the grid of a wall 10,000 km away takes 12 GB and fits this one).
-      if (tried % 25 == 0) {
+      if (!kAddressSanitizer && tried % 25 == 0) {
         std::string command = "ulimit -v 2000000; exec " + isph::test::shell_quote(ISPH_BINARY) +
                               " check " + isph::test::shell_quote(file.string());
         for (const auto& o : overrides) command += " --set " + isph::test::shell_quote(o);
