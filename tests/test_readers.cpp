@@ -1,6 +1,7 @@
 // The readers the fuzz target and `isph study --resume` rely on: a case file read from text
 // as from its file, with errors naming the made-up source and the line; JSON as isph writes
-// it (toml::json_formatter) read back to the same values; bad JSON refused with its line.
+// it (toml::json_formatter) read back to the same values; bad JSON refused with its line; a
+// checkpoint with empty arrays read back.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,6 +9,7 @@
 #include <sstream>
 
 #include "isph/io/case_reader.hpp"
+#include "isph/io/checkpoint.hpp"
 #include "isph/io/json_reader.hpp"
 #include "isph/io/preflight.hpp"
 #include "test_support.hpp"
@@ -102,6 +104,24 @@ TEST(JsonReader, EscapesNullsAndBadText) {
   // Nesting deep enough to overflow a recursive reader's stack is refused.
   const std::string deep = "{\"a\": " + std::string(100000, '[') + "}";
   EXPECT_THROW(isph::read_json_object(deep, "t.json"), isph::InputError);
+}
+
+// A checkpoint with empty arrays (no snapshots: a run with --no-snapshots) reads back: its
+// empty vectors, whose data() is null, were once given to memcpy (UBSan under
+// bench/sanitize.sh, found by the StudyResume test).
+TEST(CheckpointFile, EmptyArraysReadBack) {
+  isph::test::TempDir tmp;
+  const isph::PreparedCase p = isph::prepare_case(kHydrostatic.string(), {"particles.spacing=0.1"});
+  isph::Checkpoint c;
+  c.case_file = kHydrostatic.string();
+  c.configuration = "name = 'x'";
+  c.simulation = p.simulation->checkpoint_state();
+  ASSERT_TRUE(c.progress.snapshot_times.empty() && c.overrides.empty());
+  isph::write_checkpoint(tmp / "c.bin", c);
+  const isph::Checkpoint back = isph::read_checkpoint(tmp / "c.bin");
+  EXPECT_TRUE(back.progress.snapshot_times.empty());
+  EXPECT_TRUE(back.overrides.empty());
+  EXPECT_EQ(back.simulation.particles.size(), c.simulation.particles.size());
 }
 
 }  // namespace

@@ -44,7 +44,8 @@ class Encoder {
     static_assert(std::is_trivially_copyable_v<T>);
     value<std::uint64_t>(v.size());
     value<std::uint64_t>(sizeof(T));
-    out_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+    // An empty vector's data() may be null, which no copy may be given (UBSan).
+    if (!v.empty()) out_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
   }
   void text(const std::string& s) { array(std::vector<char>(s.begin(), s.end())); }
   std::string& bytes() { return out_; }
@@ -76,7 +77,7 @@ class Decoder {
     if (n > (end_ - at_) / sizeof(T))
       fail(fmt::format("{} ({} entries) runs past the end", what, n));
     std::vector<T> v(n);
-    std::memcpy(v.data(), in_.data() + at_, n * sizeof(T));
+    if (n > 0) std::memcpy(v.data(), in_.data() + at_, n * sizeof(T));
     at_ += n * sizeof(T);
     return v;
   }
