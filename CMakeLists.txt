@@ -10,6 +10,7 @@ endif()
 
 option(ISPH_BUILD_TESTS "Build the test suite" ON)
 option(ISPH_BUILD_BENCH "Build the benchmarks" ON)
+option(ISPH_BUILD_FUZZ "Build the libFuzzer target (clang only; bench/fuzz.sh)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
@@ -82,17 +83,22 @@ add_library(isph_io
   src/io/isph/io/stop_request.cpp
   src/io/isph/io/checkpoint.cpp
   src/io/isph/io/resume.cpp
+  src/io/isph/io/json_reader.cpp
 )
 target_include_directories(isph_io PUBLIC src/io)
 target_compile_definitions(isph_io PUBLIC ISPH_VERSION="${PROJECT_VERSION}")
 target_link_libraries(isph_io PUBLIC isph_solver tomlplusplus::tomlplusplus)
 
-add_executable(isph app/main.cpp)
+add_executable(isph app/main.cpp app/study.cpp)
 target_link_libraries(isph PRIVATE isph_io CLI11::CLI11)
 target_compile_definitions(isph PRIVATE ISPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 if(ISPH_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+
+if(ISPH_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 if(ISPH_BUILD_TESTS)

@@ -18,6 +18,7 @@ add_executable(isph_unit_tests
   test_stages.cpp
   test_docs.cpp
   test_elliptic_drop.cpp
+  test_readers.cpp
 )
 # `ctest -L validation`: whole cases run to a time, the solvers on real systems, and the
 # `isph` binary (command line, outputs, signals, bad input).
@@ -31,6 +32,7 @@ add_executable(isph_validation_tests
   test_defaults.cpp
   test_resume.cpp
   test_verification.cpp
+  test_study_resume.cpp
 )
 foreach(tests isph_unit_tests isph_validation_tests)
   target_link_libraries(${tests} PRIVATE isph_test_main isph_io GTest::gtest)
