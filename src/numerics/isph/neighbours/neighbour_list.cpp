@@ -57,8 +57,11 @@ void NeighbourList::build(std::span<const Vec2> position, std::span<const std::u
     const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
 #pragma omp single
     thread_rows_.resize(nt);
-    std::vector<int>& rows = thread_rows_[t];
+    // One thread lists straight into the result; more list into buffers of their own.
+    std::vector<int>& rows = nt == 1 ? indices_ : thread_rows_[t];
+    const std::size_t last = rows.size();
     rows.clear();
+    rows.reserve(last + last / 8);  // room for a little more than last time, not twice as much
     const std::size_t lo = n_rows * t / nt, hi = n_rows * (t + 1) / nt;
     // The loop once for each kind of pair vector: a domain without periods pays nothing.
     auto list_rows = [&](auto&& separation) {
@@ -77,10 +80,12 @@ void NeighbourList::build(std::span<const Vec2> position, std::span<const std::u
     {
       offsets_[0] = 0;
       for (std::size_t a = 0; a < n_rows; ++a) offsets_[a + 1] = offsets_[a] + row_count_[a];
-      indices_.resize(static_cast<std::size_t>(offsets_[n_rows]));
+      if (nt > 1) indices_.resize(static_cast<std::size_t>(offsets_[n_rows]));
     }
-    std::copy(rows.begin(), rows.end(), indices_.begin() + offsets_[lo]);
+    if (nt > 1) std::copy(rows.begin(), rows.end(), indices_.begin() + offsets_[lo]);
   }
+  // A list grown from empty may hold up to twice what it needs: give the excess back.
+  if (indices_.capacity() > indices_.size() + indices_.size() / 2) indices_.shrink_to_fit();
 }
 
 bool NeighbourCache::ensure(std::span<const Vec2> position, std::span<const std::uint8_t> active,
