@@ -20,7 +20,7 @@
 #include "isph/hypre/hypre_solver.hpp"
 #include "isph/hypre/solver_choice.hpp"
 #include "isph/hypre/solver_ranks.hpp"
-#include "isph/kernel/cubic_spline.hpp"
+#include "isph/kernel/kernel.hpp"
 #include "isph/neighbours/neighbour_list.hpp"
 #include "isph/ppe/assembly.hpp"
 #include "isph/ppe/linear_solver.hpp"
@@ -53,7 +53,7 @@ Case dambreak_case(long n_fluid) {
 // The state of the first step up to the PPE, as Simulation builds it: u* = g dt (the initial
 // velocity is zero), r* = r + u* dt, neighbours, summation density, free surface, source.
 struct State {
-  explicit State(long n) : c(dambreak_case(n)), kernel(c.smoothing_length()) {
+  explicit State(long n) : c(dambreak_case(n)), kernel(c.kernel()) {
     p = build_case(c).particles;
     const double h = c.smoothing_length();
     radius = 2.3 * h;  // support 2h plus the 0.3h Verlet skin of Simulation
@@ -90,7 +90,7 @@ struct State {
   }
 
   Case c;
-  CubicSpline kernel;
+  Kernel kernel;
   Particles p;
   double radius = 0.0;
   NeighbourList nbr;

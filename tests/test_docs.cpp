@@ -137,6 +137,7 @@ void expect_names(const std::string& section, const std::string& key) {
 
 TEST(CaseFileDocs, EveryNamedChoiceListsTheCodesNames) {
   expect_names<isph::Scheme>("", "scheme");
+  expect_names<isph::KernelKind>("particles", "kernel");
   expect_names<isph::SourceTerm>("ppe", "source_term");
   expect_names<isph::SurfaceCriterion>("ppe", "free_surface_criterion");
   expect_names<isph::SurfaceGradient>("ppe", "free_surface_gradient");

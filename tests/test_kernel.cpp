@@ -1,14 +1,35 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
-#include "isph/kernel/cubic_spline.hpp"
+#include "isph/kernel/kernel.hpp"
 
-using isph::CubicSpline;
+using isph::Kernel;
+using isph::KernelKind;
 using isph::Vec2;
 
-TEST(CubicSpline, IntegratesToOneOnAFineLattice) {
-  const CubicSpline k(0.013);
+namespace {
+
+// Each kernel with the h/dx it is used at (docs/case-file.md, particles.h_over_spacing).
+struct KernelCase {
+  KernelKind kind;
+  double h_over_spacing;
+};
+
+class EachKernel : public ::testing::TestWithParam<KernelCase> {
+ protected:
+  Kernel kernel(double h) const { return Kernel(GetParam().kind, h); }
+};
+
+std::string name(const ::testing::TestParamInfo<KernelCase>& info) {
+  return info.param.kind == KernelKind::cubic_spline ? "CubicSpline" : "WendlandC2";
+}
+
+}  // namespace
+
+TEST_P(EachKernel, IntegratesToOneOnAFineLattice) {
+  const Kernel k = kernel(0.013);
   const double dx = k.smoothing_length() / 40.0;
   double sum = 0.0;
   const int n = static_cast<int>(std::ceil(k.support() / dx)) + 1;
@@ -17,10 +38,10 @@ TEST(CubicSpline, IntegratesToOneOnAFineLattice) {
   EXPECT_NEAR(sum, 1.0, 1e-4);
 }
 
-TEST(CubicSpline, GradientSumsToZeroAndHasFirstMoment) {
+TEST_P(EachKernel, GradientSumsToZeroAndHasFirstMoment) {
   // sum_b V_b grad W_ab = 0 and sum_b V_b (r_b - r_a) x grad W_ab = identity on a lattice.
   const double dx = 0.01;
-  const CubicSpline k(1.3 * dx);
+  const Kernel k = kernel(GetParam().h_over_spacing * dx);
   Vec2 g;
   double mxx = 0, mxy = 0, myy = 0;
   for (int i = -5; i <= 5; ++i)
@@ -39,20 +60,40 @@ TEST(CubicSpline, GradientSumsToZeroAndHasFirstMoment) {
   EXPECT_NEAR(mxy, 0.0, 1e-12);
 }
 
-TEST(CubicSpline, CompactSupportOfTwoH) {
-  const CubicSpline k(0.02);
+// The gradient against a central difference of the value, at points inside the support and
+// on both branches of the cubic spline.
+TEST_P(EachKernel, GradientMatchesFiniteDifferenceOfValue) {
+  const Kernel k = kernel(0.02);
+  const double e = 1e-7;
+  for (const Vec2 r_ab :
+       {Vec2{0.003, 0.001}, Vec2{-0.011, 0.017}, Vec2{0.025, -0.02}, Vec2{0.0, 0.037}}) {
+    const Vec2 grad = k.gradient(r_ab, isph::norm(r_ab));
+    const double dx =
+        (k.value(isph::norm(r_ab + Vec2{e, 0.0})) - k.value(isph::norm(r_ab - Vec2{e, 0.0}))) /
+        (2.0 * e);
+    const double dy =
+        (k.value(isph::norm(r_ab + Vec2{0.0, e})) - k.value(isph::norm(r_ab - Vec2{0.0, e}))) /
+        (2.0 * e);
+    const double scale = std::abs(k.derivative(0.5 * k.smoothing_length()));
+    EXPECT_NEAR(grad.x, dx, 1e-6 * scale) << r_ab.x << ", " << r_ab.y;
+    EXPECT_NEAR(grad.y, dy, 1e-6 * scale) << r_ab.x << ", " << r_ab.y;
+  }
+}
+
+TEST_P(EachKernel, CompactSupportOfTwoH) {
+  const Kernel k = kernel(0.02);
   EXPECT_GT(k.value(0.0399), 0.0);
   EXPECT_EQ(k.value(0.04), 0.0);
   EXPECT_EQ(k.value(0.05), 0.0);
   EXPECT_EQ(k.derivative(0.04), 0.0);
   EXPECT_LT(k.derivative(0.03), 0.0);
-  // Continuous at q = 1.
+  // Continuous at q = 1 (the cubic spline's joint).
   EXPECT_NEAR(k.value(0.02 - 1e-12), k.value(0.02 + 1e-12), 1e-6);
 }
 
 // The fused evaluation used by the kernel pairs agrees with W and (dW/dr)/r on both branches.
-TEST(CubicSpline, ValueAndFactorMatchValueAndDerivative) {
-  const isph::CubicSpline k(0.013);
+TEST_P(EachKernel, ValueAndFactorMatchValueAndDerivative) {
+  const Kernel k = kernel(0.013);
   for (double q : {0.01, 0.3, 0.999, 1.0, 1.2, 1.75, 1.999}) {
     const double r = q * k.smoothing_length();
     double w = 0.0, f = 0.0;
@@ -61,4 +102,17 @@ TEST(CubicSpline, ValueAndFactorMatchValueAndDerivative) {
     EXPECT_NEAR(f, k.derivative(r) / r, 1e-10 * std::abs(k.derivative(r) / r) + 1e-12)
         << "q = " << q;
   }
+}
+
+INSTANTIATE_TEST_SUITE_P(Kernels, EachKernel,
+                         ::testing::Values(KernelCase{KernelKind::cubic_spline, 1.3},
+                                           KernelCase{KernelKind::wendland_c2, 2.0}),
+                         name);
+
+// The two normalisations at the centre: 10/(7 pi h^2) and 7/(4 pi h^2) (Wendland's W(0) is
+// sigma, the cubic spline's too).
+TEST(Kernel, CentreValues) {
+  const double h = 0.02, pi = std::numbers::pi;
+  EXPECT_DOUBLE_EQ(Kernel(KernelKind::cubic_spline, h).value(0.0), 10.0 / (7.0 * pi * h * h));
+  EXPECT_DOUBLE_EQ(Kernel(KernelKind::wendland_c2, h).value(0.0), 7.0 / (4.0 * pi * h * h));
 }

@@ -9,7 +9,7 @@
 
 namespace {
 
-using isph::CubicSpline;
+using isph::Kernel;
 using isph::Vec2;
 
 // A square lattice of n x n particles at spacing dx, offset from the origin so no field is
@@ -20,7 +20,7 @@ struct Lattice {
   static constexpr double rho0 = 1000.0;
   double dx = 0.01;
   int n = 24;
-  CubicSpline kernel{1.3 * 0.01};
+  Kernel kernel{isph::KernelKind::cubic_spline, 1.3 * 0.01};
   Vec2 origin{0.37, -0.21};
   std::vector<Vec2> x;
   std::vector<double> mass, density;

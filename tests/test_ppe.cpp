@@ -26,7 +26,7 @@ constexpr double kWidth = 0.4, kDepth = 0.4;
 struct StillWater {
   isph::Case c;
   isph::BuiltCase built;
-  isph::CubicSpline kernel;
+  isph::Kernel kernel;
   isph::NeighbourList nbr;
   isph::PpeSystem sys;
   isph::SolveReport report;
@@ -38,7 +38,7 @@ struct StillWater {
   }
 
   explicit StillWater(double dx = 0.02, double tolerance = 1e-10)
-      : c(make_case(dx)), built(isph::build_case(c)), kernel(c.smoothing_length()) {
+      : c(make_case(dx)), built(isph::build_case(c)), kernel(c.kernel()) {
     isph::Particles& p = built.particles;
     isph::test::assemble_still_water_ppe(c, p, kernel, nbr, sys);
     c.ppe.tolerance = tolerance;
@@ -174,7 +174,7 @@ TEST(Ppe, StillWaterPressureConvergesWithResolution) {
 // Fluid particles only (no walls), on lattices placed apart: unknowns form separate groups.
 struct Groups {
   isph::Particles p;
-  isph::CubicSpline kernel{1.3 * 0.02};
+  isph::Kernel kernel{isph::KernelKind::cubic_spline, 1.3 * 0.02};
   isph::NeighbourList nbr;
   isph::KernelPairs pairs;
   std::vector<double> source;

@@ -33,7 +33,7 @@ using isph::test::TempDir;
 isph::PpeSystem still_water_system(double width = 0.4) {
   const isph::Case c = isph::test::still_water_case(width, 0.4, 0.02, 0.6);
   isph::BuiltCase built = isph::build_case(c);
-  const isph::CubicSpline kernel(c.smoothing_length());
+  const isph::Kernel kernel = c.kernel();
   isph::NeighbourList nbr;
   isph::PpeSystem sys;
   isph::test::assemble_still_water_ppe(c, built.particles, kernel, nbr, sys);

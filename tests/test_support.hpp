@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "isph/cases/case.hpp"
-#include "isph/kernel/cubic_spline.hpp"
+#include "isph/kernel/kernel.hpp"
 #include "isph/neighbours/neighbour_list.hpp"
 #include "isph/ppe/assembly.hpp"
 #include "isph/sph/operators.hpp"
@@ -173,7 +173,7 @@ inline Case still_water_case(double width, double depth, double dx, double wall_
 // the top row), u* = g dt for fluid particles (walls at rest) and the
 // divergence source. With dt = 1e-3; the solution does not depend on it (source and u* scale
 // alike). Fills the particles' densities and free-surface flags and the neighbour list.
-inline void assemble_still_water_ppe(const Case& c, Particles& p, const CubicSpline& kernel,
+inline void assemble_still_water_ppe(const Case& c, Particles& p, const Kernel& kernel,
                                      NeighbourList& nbr, PpeSystem& sys) {
   const double rho0 = c.fluid.rest_density;
   const double dt = 1e-3;

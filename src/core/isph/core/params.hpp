@@ -16,9 +16,14 @@ struct FluidParams {
   Vec2 gravity{0.0, -9.81};      // m/s^2
 };
 
+// The smoothing kernel (kernel/kernel.hpp): the cubic spline of Monaghan (1992) or the Wendland
+// (1995) C2; both reach 2h.
+enum class KernelKind { cubic_spline, wendland_c2 };
+
 struct ParticleParams {
   double spacing = 0.0;         // m
   double h_over_spacing = 1.3;  // kappa: h = kappa dx
+  KernelKind kernel = KernelKind::cubic_spline;
 };
 
 struct TimeParams {

@@ -414,6 +414,7 @@ CaseFile read_case(const std::string& path, const std::vector<std::string>& over
     TableReader t = top.table("particles");
     c.particles.spacing = t.positive("spacing");
     c.particles.h_over_spacing = t.in_range("h_over_spacing", 0.8, 2.0, d.particles.h_over_spacing);
+    c.particles.kernel = t.choice("kernel", d.particles.kernel);
     t.finish();
   }
   {
@@ -792,7 +793,8 @@ toml::table case_to_table(const CaseFile& c, bool resolved_paths) {
                                 {"gravity", pair(c.fluid.gravity)}});
   t.insert("scheme", to_string(c.scheme));
   t.insert("particles", toml::table{{"spacing", c.particles.spacing},
-                                    {"h_over_spacing", c.particles.h_over_spacing}});
+                                    {"h_over_spacing", c.particles.h_over_spacing},
+                                    {"kernel", name_of(c.particles.kernel)}});
   t.insert("time", toml::table{{"end", c.time.end},
                                {"output_interval", c.time.output_interval},
                                {"max_steps", static_cast<int64_t>(c.time.max_steps)},

@@ -9,7 +9,7 @@
 
 #include "isph/cases/exact_solutions.hpp"
 #include "isph/cases/solitary_wave.hpp"
-#include "isph/kernel/cubic_spline.hpp"
+#include "isph/kernel/kernel.hpp"
 
 namespace isph {
 
@@ -168,7 +168,7 @@ BuiltCase build_case(const Case& c) {
   // Mass: each particle stands for the square of its own spacing, scaled so that an
   // interior particle of the initial lattice sums to exactly rho0 (Eq. 16) instead of
   // carrying the lattice bias of the kernel.
-  const CubicSpline kernel(c.smoothing_length());
+  const Kernel kernel = c.kernel();
   auto lattice_sum = [&](double spacing) {
     double sum = 0.0;
     const int n = static_cast<int>(std::ceil(kernel.support() / spacing)) + 1;

@@ -7,6 +7,7 @@
 
 #include "isph/core/geometry.hpp"
 #include "isph/core/params.hpp"
+#include "isph/kernel/kernel.hpp"
 
 namespace isph {
 
@@ -35,6 +36,7 @@ struct Case {
   std::optional<EllipticDropSpec> elliptic_drop;  // [initial.elliptic_drop]
 
   double smoothing_length() const { return particles.h_over_spacing * particles.spacing; }
+  Kernel kernel() const { return Kernel(particles.kernel, smoothing_length()); }
 };
 
 // The defaults a case file gets under each scheme. The structs above hold the paper's method

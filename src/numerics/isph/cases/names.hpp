@@ -60,6 +60,11 @@ struct NameTable<Krylov> {
                                       Named<Krylov>{"gmres", Krylov::gmres}};
 };
 template <>
+struct NameTable<KernelKind> {
+  static constexpr std::array entries{Named<KernelKind>{"cubic_spline", KernelKind::cubic_spline},
+                                      Named<KernelKind>{"wendland_c2", KernelKind::wendland_c2}};
+};
+template <>
 struct NameTable<DummyPressure> {
   static constexpr std::array entries{
       Named<DummyPressure>{"wall", DummyPressure::wall},

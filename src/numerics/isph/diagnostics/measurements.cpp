@@ -10,7 +10,7 @@
 namespace isph {
 
 WeightedSet probe_weights(const ProbeSpec& probe, std::size_t index, const Particles& p,
-                          const std::vector<WallSegment>& segments, const CubicSpline& kernel,
+                          const std::vector<WallSegment>& segments, const Kernel& kernel,
                           double spacing) {
   const std::string key = fmt::format("probe[{}]", index);
   const auto [nearest, best] = nearest_segment(segments, probe.position);

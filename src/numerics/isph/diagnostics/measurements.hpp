@@ -7,7 +7,7 @@
 #include "isph/boundary/walls.hpp"
 #include "isph/core/geometry.hpp"
 #include "isph/core/particles.hpp"
-#include "isph/kernel/cubic_spline.hpp"
+#include "isph/kernel/kernel.hpp"
 
 namespace isph {
 
@@ -24,7 +24,7 @@ struct WeightedSet {
 // Weights over the wall particles of the probe's nearest segment, by kernel distance along
 // the wall, normalised to sum to one. Throws GeometryError when the probe is not on a wall.
 WeightedSet probe_weights(const ProbeSpec& probe, std::size_t index, const Particles& p,
-                          const std::vector<WallSegment>& segments, const CubicSpline& kernel,
+                          const std::vector<WallSegment>& segments, const Kernel& kernel,
                           double spacing);
 
 // Weights ds * width over the wall particles of the named wall lying between `from` and `to`.

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "isph/core/particles.hpp"
-#include "isph/kernel/cubic_spline.hpp"
+#include "isph/kernel/kernel.hpp"
 
 namespace isph {
 
@@ -88,7 +88,7 @@ inline CloudMoments fluid_moments(const Particles& p) {
 
 // The fluid pressure at x, kernel-weighted and Shepard-normalised over the active fluid
 // particles within the support; 0 where none is.
-inline double fluid_pressure_at(const Particles& p, const CubicSpline& kernel, Vec2 x) {
+inline double fluid_pressure_at(const Particles& p, const Kernel& kernel, Vec2 x) {
   double sum = 0.0, weight = 0.0;
   for (std::size_t a = 0; a < p.n_fluid; ++a) {
     if (!p.active[a]) continue;

@@ -5,7 +5,7 @@
 
 namespace isph {
 
-void KernelPairs::build(const NeighbourList& nbr, const CubicSpline& kernel,
+void KernelPairs::build(const NeighbourList& nbr, const Kernel& kernel,
                         std::span<const Vec2> position, std::span<const double> mass,
                         std::span<double> density) {
   const std::size_t n = nbr.n_rows();

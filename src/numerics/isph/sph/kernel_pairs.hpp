@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "isph/core/vec2.hpp"
-#include "isph/kernel/cubic_spline.hpp"
+#include "isph/kernel/kernel.hpp"
 #include "isph/neighbours/neighbour_list.hpp"
 
 namespace isph {
@@ -19,7 +19,7 @@ class KernelPairs {
   // The pairs of rows [0, nbr.n_rows()) at `position` (the positions nbr may have been built
   // a skin earlier). With `density` given (one entry per row), also writes the summation
   // density rho_a = sum_b m_b W_ab (Eq. 16) from the same kernel evaluations.
-  void build(const NeighbourList& nbr, const CubicSpline& kernel, std::span<const Vec2> position,
+  void build(const NeighbourList& nbr, const Kernel& kernel, std::span<const Vec2> position,
              std::span<const double> mass = {}, std::span<double> density = {});
 
   std::size_t n_rows() const { return begin_.size(); }

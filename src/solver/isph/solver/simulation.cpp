@@ -59,7 +59,7 @@ Simulation::Simulation(const Case& c, BuiltCase built)
     : case_(c),
       p_(std::move(built.particles)),
       segments_(std::move(built.segments)),
-      kernel_(c.smoothing_length()),
+      kernel_(c.kernel()),
       periodicity_(periodicity_of(c.domain)),
       neighbours_(2.0 * c.smoothing_length(), kSkinOverH * c.smoothing_length(), periodicity_),
       solver_(make_linear_solver(c.ppe)),

@@ -11,7 +11,7 @@
 #include "isph/core/particles.hpp"
 #include "isph/diagnostics/measurements.hpp"
 #include "isph/diagnostics/wave_gauge.hpp"
-#include "isph/kernel/cubic_spline.hpp"
+#include "isph/kernel/kernel.hpp"
 #include "isph/neighbours/neighbour_list.hpp"
 #include "isph/neighbours/periodicity.hpp"
 #include "isph/ppe/assembly.hpp"
@@ -153,7 +153,7 @@ class Simulation {
   Case case_;
   Particles p_;
   std::vector<WallSegment> segments_;
-  CubicSpline kernel_;
+  Kernel kernel_;
   Periodicity periodicity_;
   NeighbourCache neighbours_;
   std::unique_ptr<LinearSolver> solver_;

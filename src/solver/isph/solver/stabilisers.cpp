@@ -4,7 +4,7 @@
 
 namespace isph {
 
-void shift_particles(const NeighbourList& nbr, const CubicSpline& kernel, Particles& p,
+void shift_particles(const NeighbourList& nbr, const Kernel& kernel, Particles& p,
                      double coefficient, double dt, double max_shift, std::span<Vec2> shift) {
   const double h = kernel.smoothing_length();
   // Candidates clearly beyond the support are skipped before the square root; the margin

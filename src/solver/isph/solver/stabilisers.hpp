@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "isph/core/particles.hpp"
-#include "isph/kernel/cubic_spline.hpp"
+#include "isph/kernel/kernel.hpp"
 #include "isph/neighbours/neighbour_list.hpp"
 
 namespace isph {
@@ -16,7 +16,7 @@ namespace isph {
 // surface zone (free-surface particles and their fluid neighbours) only the component
 // tangential to the surface is kept (Lind et al. 2012),
 // and each shift is capped at `max_fraction` of the particle spacing.
-void shift_particles(const NeighbourList& nbr, const CubicSpline& kernel, Particles& p,
+void shift_particles(const NeighbourList& nbr, const Kernel& kernel, Particles& p,
                      double coefficient, double dt, double max_shift, std::span<Vec2> scratch);
 
 }  // namespace isph

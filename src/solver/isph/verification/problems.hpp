@@ -106,7 +106,7 @@ inline ErrorSample measure(const Simulation& sim, Problem problem, const Initial
       const CloudMoments m = fluid_moments(p);
       s.error = std::abs(m.semi_axis_y() - want.b) / want.b;
       s.minor_error = std::abs(m.semi_axis_x() - want.a) / want.a;
-      const double pc = fluid_pressure_at(p, CubicSpline(c.smoothing_length()), m.centroid);
+      const double pc = fluid_pressure_at(p, c.kernel(), m.centroid);
       s.pressure_error = std::abs(pc - want.centre_pressure) / want.centre_pressure;
       s.energy_error = std::abs(fluid_kinetic_energy(p) / ke0 - 1.0);
       break;

@@ -1,24 +1,36 @@
 #pragma once
 #include <numbers>
 
+#include "isph/core/params.hpp"
 #include "isph/core/vec2.hpp"
 
 namespace isph {
 
-// Cubic spline kernel of Monaghan (1992) in 2D: normalisation 10/(7 pi h^2), support 2h.
-// A value type: it holds its smoothing length and nothing else.
-class CubicSpline {
+// The smoothing kernel in 2D, support 2h, one of (q = r/h):
+// - the cubic spline of Monaghan (1992): normalisation 10/(7 pi h^2);
+// - the Wendland (1995) C2: W = 7/(4 pi h^2) (1 - q/2)^4 (2q + 1).
+// A value type: it holds its kind and smoothing length and nothing else.
+class Kernel {
  public:
-  explicit CubicSpline(double smoothing_length)
-      : h_(smoothing_length),
+  Kernel(KernelKind kind, double smoothing_length)
+      : kind_(kind),
+        h_(smoothing_length),
         inv_h_(1.0 / smoothing_length),
-        sigma_(10.0 / (7.0 * std::numbers::pi * h_ * h_)) {}
+        sigma_(kind == KernelKind::wendland_c2 ? 7.0 / (4.0 * std::numbers::pi * h_ * h_)
+                                               : 10.0 / (7.0 * std::numbers::pi * h_ * h_)) {}
 
+  KernelKind kind() const { return kind_; }
   double smoothing_length() const { return h_; }
   double support() const { return 2.0 * h_; }
 
   double value(double r) const {
     const double q = r / h_;
+    if (kind_ == KernelKind::wendland_c2) {
+      if (q >= 2.0) return 0.0;
+      const double t = 1.0 - 0.5 * q;
+      const double t2 = t * t;
+      return sigma_ * t2 * t2 * (2.0 * q + 1.0);
+    }
     if (q < 1.0) return sigma_ * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
     if (q < 2.0) {
       const double t = 2.0 - q;
@@ -30,6 +42,11 @@ class CubicSpline {
   // dW/dr.
   double derivative(double r) const {
     const double q = r / h_;
+    if (kind_ == KernelKind::wendland_c2) {
+      if (q >= 2.0) return 0.0;
+      const double t = 1.0 - 0.5 * q;
+      return -5.0 * sigma_ / h_ * q * t * t * t;
+    }
     if (q < 1.0) return sigma_ / h_ * (-3.0 * q + 2.25 * q * q);
     if (q < 2.0) {
       const double t = 2.0 - q;
@@ -41,6 +58,13 @@ class CubicSpline {
   // W(r) and F(r) = (dW/dr)/r together, for 0 < r < 2h (one division for both).
   void value_and_factor(double r, double& w, double& f) const {
     const double q = r * inv_h_;
+    if (kind_ == KernelKind::wendland_c2) {
+      const double t = 1.0 - 0.5 * q;
+      const double t3 = t * t * t;
+      w = sigma_ * t3 * t * (2.0 * q + 1.0);
+      f = -5.0 * sigma_ * inv_h_ * inv_h_ * t3;
+      return;
+    }
     if (q < 1.0) {
       w = sigma_ * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
       f = sigma_ * inv_h_ * inv_h_ * (-3.0 + 2.25 * q);
@@ -58,6 +82,7 @@ class CubicSpline {
   }
 
  private:
+  KernelKind kind_;
   double h_;
   double inv_h_;
   double sigma_;
