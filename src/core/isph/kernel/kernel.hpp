@@ -57,15 +57,23 @@ class Kernel {
 
   // W(r) and F(r) = (dW/dr)/r together, for 0 < r < 2h (one division for both).
   void value_and_factor(double r, double& w, double& f) const {
+    if (kind_ == KernelKind::wendland_c2)
+      value_and_factor_of<KernelKind::wendland_c2>(r, w, f);
+    else
+      value_and_factor_of<KernelKind::cubic_spline>(r, w, f);
+  }
+
+  // The same for a kind known where it is called (a loop that tests the kind once); K must be
+  // kind().
+  template <KernelKind K>
+  void value_and_factor_of(double r, double& w, double& f) const {
     const double q = r * inv_h_;
-    if (kind_ == KernelKind::wendland_c2) {
+    if constexpr (K == KernelKind::wendland_c2) {
       const double t = 1.0 - 0.5 * q;
       const double t3 = t * t * t;
       w = sigma_ * t3 * t * (2.0 * q + 1.0);
       f = -5.0 * sigma_ * inv_h_ * inv_h_ * t3;
-      return;
-    }
-    if (q < 1.0) {
+    } else if (q < 1.0) {
       w = sigma_ * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
       f = sigma_ * inv_h_ * inv_h_ * (-3.0 + 2.25 * q);
     } else {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 namespace isph {
 
@@ -23,9 +24,9 @@ void KernelPairs::build(const NeighbourList& nbr, const Kernel& kernel,
     r_.resize(nbr.n_entries());
   }
   const bool with_density = !density.empty();
-  // The loop once for each kind of pair vector, so that a domain without periods pays
-  // nothing for them.
-  auto rows = [&](auto&& separation) {
+  // The loop once for each kind of pair vector and each kernel, so that a domain without
+  // periods pays nothing for them and the kernel's kind is tested once.
+  auto rows = [&]<KernelKind K>(auto&& separation, std::integral_constant<KernelKind, K>) {
 #pragma omp parallel for schedule(static)
     for (std::size_t a = 0; a < n; ++a) {
       std::size_t k = static_cast<std::size_t>(cap[a]);
@@ -38,7 +39,7 @@ void KernelPairs::build(const NeighbourList& nbr, const Kernel& kernel,
         r_[k] = r_ab;
         if (r2 > 0.0) {
           double w, f;
-          kernel.value_and_factor(std::sqrt(r2), w, f);
+          kernel.value_and_factor_of<K>(std::sqrt(r2), w, f);
           factor_[k] = f;
           if (with_density) rho += mass[b] * w;
         } else {
@@ -51,10 +52,16 @@ void KernelPairs::build(const NeighbourList& nbr, const Kernel& kernel,
       if (with_density) density[a] = rho;
     }
   };
+  auto with_kernel = [&](auto&& separation) {
+    if (kernel.kind() == KernelKind::wendland_c2)
+      rows(separation, std::integral_constant<KernelKind, KernelKind::wendland_c2>{});
+    else
+      rows(separation, std::integral_constant<KernelKind, KernelKind::cubic_spline>{});
+  };
   if (per.any())
-    rows([&per](Vec2 p, Vec2 q) { return per.separation(p, q); });
+    with_kernel([&per](Vec2 p, Vec2 q) { return per.separation(p, q); });
   else
-    rows([](Vec2 p, Vec2 q) { return p - q; });
+    with_kernel([](Vec2 p, Vec2 q) { return p - q; });
   n_pairs_ = 0;
   for (std::size_t a = 0; a < n; ++a) n_pairs_ += static_cast<std::size_t>(end_[a] - begin_[a]);
 }
