@@ -1,0 +1,99 @@
+#pragma once
+#include <numbers>
+
+#include "isph/core/params.hpp"
+#include "isph/core/vec2.hpp"
+
+namespace isph {
+
+// The smoothing kernel in 2D, support 2h, one of (q = r/h):
+// - the cubic spline of Monaghan (1992): normalisation 10/(7 pi h^2);
+// - the Wendland (1995) C2: W = 7/(4 pi h^2) (1 - q/2)^4 (2q + 1).
+// A value type: it holds its kind and smoothing length and nothing else.
+class Kernel {
+ public:
+  Kernel(KernelKind kind, double smoothing_length)
+      : kind_(kind),
+        h_(smoothing_length),
+        inv_h_(1.0 / smoothing_length),
+        sigma_(kind == KernelKind::wendland_c2 ? 7.0 / (4.0 * std::numbers::pi * h_ * h_)
+                                               : 10.0 / (7.0 * std::numbers::pi * h_ * h_)) {}
+
+  KernelKind kind() const { return kind_; }
+  double smoothing_length() const { return h_; }
+  double support() const { return 2.0 * h_; }
+
+  double value(double r) const {
+    const double q = r / h_;
+    if (kind_ == KernelKind::wendland_c2) {
+      if (q >= 2.0) return 0.0;
+      const double t = 1.0 - 0.5 * q;
+      const double t2 = t * t;
+      return sigma_ * t2 * t2 * (2.0 * q + 1.0);
+    }
+    if (q < 1.0) return sigma_ * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
+    if (q < 2.0) {
+      const double t = 2.0 - q;
+      return sigma_ * 0.25 * t * t * t;
+    }
+    return 0.0;
+  }
+
+  // dW/dr.
+  double derivative(double r) const {
+    const double q = r / h_;
+    if (kind_ == KernelKind::wendland_c2) {
+      if (q >= 2.0) return 0.0;
+      const double t = 1.0 - 0.5 * q;
+      return -5.0 * sigma_ / h_ * q * t * t * t;
+    }
+    if (q < 1.0) return sigma_ / h_ * (-3.0 * q + 2.25 * q * q);
+    if (q < 2.0) {
+      const double t = 2.0 - q;
+      return -sigma_ / h_ * 0.75 * t * t;
+    }
+    return 0.0;
+  }
+
+  // W(r) and F(r) = (dW/dr)/r together, for 0 < r < 2h (one division for both).
+  void value_and_factor(double r, double& w, double& f) const {
+    if (kind_ == KernelKind::wendland_c2)
+      value_and_factor_of<KernelKind::wendland_c2>(r, w, f);
+    else
+      value_and_factor_of<KernelKind::cubic_spline>(r, w, f);
+  }
+
+  // The same for a kind known where it is called (a loop that tests the kind once); K must be
+  // kind().
+  template <KernelKind K>
+  void value_and_factor_of(double r, double& w, double& f) const {
+    const double q = r * inv_h_;
+    if constexpr (K == KernelKind::wendland_c2) {
+      const double t = 1.0 - 0.5 * q;
+      const double t3 = t * t * t;
+      w = sigma_ * t3 * t * (2.0 * q + 1.0);
+      f = -5.0 * sigma_ * inv_h_ * inv_h_ * t3;
+    } else if (q < 1.0) {
+      w = sigma_ * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
+      f = sigma_ * inv_h_ * inv_h_ * (-3.0 + 2.25 * q);
+    } else {
+      const double t = 2.0 - q;
+      w = sigma_ * 0.25 * t * t * t;
+      f = -sigma_ * inv_h_ * 0.75 * t * t / r;
+    }
+  }
+
+  // grad_a W(r_a - r_b) given r_ab = r_a - r_b and r = |r_ab| (zero at r = 0).
+  Vec2 gradient(Vec2 r_ab, double r) const {
+    if (r <= 0.0) return {};
+    return (derivative(r) / r) * r_ab;
+  }
+
+ private:
+  KernelKind kind_;
+  double h_;
+  double inv_h_;
+  double sigma_;
+};
+
+}  // namespace isph
