@@ -16,45 +16,17 @@ namespace {
 namespace fs = std::filesystem;
 using isph::test::CommandResult;
 using isph::test::read_text;
+using isph::test::rows;
 using isph::test::run_isph;
 using isph::test::start_isph;
 using isph::test::TempDir;
 using isph::test::wait_for;
 using isph::test::wait_until;
+using isph::test::without_timings;
 using isph::test::write_text;
 
 const fs::path kCases = fs::path(ISPH_SOURCE_DIR) / "cases";
 const char* const kCsvFiles[] = {"diagnostics.csv", "probes.csv", "forces.csv", "gauges.csv"};
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> cells;
-  std::stringstream s(line);
-  for (std::string cell; std::getline(s, cell, ',');) cells.push_back(cell);
-  return cells;
-}
-
-// The file without its timing columns (those whose header ends in "_s"), which alone may
-// differ between two runs of the same case.
-std::string without_timings(const fs::path& file) {
-  std::stringstream in(read_text(file));
-  std::string line, out;
-  std::vector<bool> keep;
-  while (std::getline(in, line)) {
-    const std::vector<std::string> cells = split(line);
-    if (keep.empty())
-      for (const auto& c : cells)
-        keep.push_back(!(c.size() > 2 && c.compare(c.size() - 2, 2, "_s") == 0));
-    for (std::size_t i = 0; i < cells.size(); ++i)
-      if (i >= keep.size() || keep[i]) out += cells[i] + ",";
-    out += "\n";
-  }
-  return out;
-}
-
-long rows(const fs::path& csv) {
-  const std::string text = read_text(csv);
-  return static_cast<long>(std::count(text.begin(), text.end(), '\n')) - 1;
-}
 
 // Every CSV file of `a` is in `b` with the same content, timing columns apart.
 void expect_same_csv(const fs::path& a, const fs::path& b) {

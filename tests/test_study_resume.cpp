@@ -14,39 +14,17 @@ namespace {
 namespace fs = std::filesystem;
 using isph::test::CommandResult;
 using isph::test::read_text;
+using isph::test::rows;
 using isph::test::run_isph;
 using isph::test::start_isph;
 using isph::test::TempDir;
 using isph::test::wait_for;
 using isph::test::wait_until;
+using isph::test::without_timings;
 using isph::test::write_text;
 
 const char* const kVariants[] = {"density", "divergence", "mixed"};
 const char* const kCsvFiles[] = {"diagnostics.csv", "probes.csv", "forces.csv"};
-
-// The file without its timing columns (those whose header ends in "_s").
-std::string without_timings(const fs::path& file) {
-  std::stringstream in(read_text(file));
-  std::string line, out;
-  std::vector<bool> keep;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::stringstream s(line);
-    for (std::string cell; std::getline(s, cell, ',');) cells.push_back(cell);
-    if (keep.empty())
-      for (const auto& c : cells)
-        keep.push_back(!(c.size() > 2 && c.compare(c.size() - 2, 2, "_s") == 0));
-    for (std::size_t i = 0; i < cells.size(); ++i)
-      if (i >= keep.size() || keep[i]) out += cells[i] + ",";
-    out += "\n";
-  }
-  return out;
-}
-
-long rows(const fs::path& csv) {
-  const std::string text = read_text(csv);
-  return static_cast<long>(std::count(text.begin(), text.end(), '\n')) - 1;
-}
 
 std::string json_string(const fs::path& json, const std::string& key) {
   std::smatch m;

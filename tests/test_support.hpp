@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
@@ -80,6 +81,32 @@ struct CommandResult {
   std::string out;
   std::string err;
 };
+
+// A CSV file without its timing columns (those whose header ends in "_s"), which alone may
+// differ between two runs of the same case.
+inline std::string without_timings(const fs::path& file) {
+  std::stringstream in(read_text(file));
+  std::string line, out;
+  std::vector<bool> keep;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream s(line);
+    for (std::string cell; std::getline(s, cell, ',');) cells.push_back(cell);
+    if (keep.empty())
+      for (const auto& c : cells)
+        keep.push_back(!(c.size() > 2 && c.compare(c.size() - 2, 2, "_s") == 0));
+    for (std::size_t i = 0; i < cells.size(); ++i)
+      if (i >= keep.size() || keep[i]) out += cells[i] + ",";
+    out += "\n";
+  }
+  return out;
+}
+
+// The data rows of a CSV file (its lines less the header).
+inline long rows(const fs::path& csv) {
+  const std::string text = read_text(csv);
+  return static_cast<long>(std::count(text.begin(), text.end(), '\n')) - 1;
+}
 
 // Runs a command line (already quoted) with stdout and stderr captured in `scratch`.
 inline CommandResult run_command(const std::string& command, const fs::path& scratch) {

@@ -675,10 +675,14 @@ CaseFile read_case_table(toml::table root, const std::string& path,
     c.report.elevation_scale = t.positive("elevation_scale", d.report.elevation_scale);
     c.report.elevation_label = t.string("elevation_label", d.report.elevation_label);
     c.report.snapshot_times = t.numbers("snapshot_times");
-    c.report.rms_window = t.numbers("rms_window");
-    if (!c.report.rms_window.empty() &&
-        (c.report.rms_window.size() != 2 || !(c.report.rms_window[1] > c.report.rms_window[0])))
-      fail(ctx, "report.rms_window", t.node("rms_window"), "must be [t0, t1] with t1 > t0");
+    // An optional [t0, t1] with t1 > t0 (empty when the key is not given).
+    auto window = [&](const char* key) {
+      std::vector<double> w = t.numbers(key);
+      if (!w.empty() && (w.size() != 2 || !(w[1] > w[0])))
+        fail(ctx, std::string("report.") + key, t.node(key), "must be [t0, t1] with t1 > t0");
+      return w;
+    };
+    c.report.rms_window = window("rms_window");
     c.report.snapshot_colour = t.choice<std::string>(
         "snapshot_colour", {{"velocity", "velocity"}, {"pressure", "pressure"}},
         d.report.snapshot_colour);
@@ -699,11 +703,7 @@ CaseFile read_case_table(toml::table root, const std::string& path,
       }
     }
     c.report.score_step = t.positive("score_step", d.report.score_step);
-    c.report.plateau_window = t.numbers("plateau_window");
-    if (!c.report.plateau_window.empty() &&
-        (c.report.plateau_window.size() != 2 ||
-         !(c.report.plateau_window[1] > c.report.plateau_window[0])))
-      fail(ctx, "report.plateau_window", t.node("plateau_window"), "must be [t0, t1] with t1 > t0");
+    c.report.plateau_window = window("plateau_window");
     t.finish();
   }
   for (auto& t : top.tables("reference")) {
