@@ -42,6 +42,9 @@ foreach(tests isph_unit_tests isph_validation_tests)
     ISPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ISPH_BINARY="$<TARGET_FILE:isph>")
 endforeach()
+# test_solvers.cpp looks at the ParCSR form of the PPE matrix itself.
+target_include_directories(isph_validation_tests SYSTEM PRIVATE ${HYPRE_INCLUDE_DIR})
+target_link_libraries(isph_validation_tests PRIVATE ${HYPRE_LIBRARY} MPI::MPI_CXX)
 # Tests that run the binary (ISPH_BINARY) need it built with them.
 add_dependencies(isph_validation_tests isph)
 gtest_discover_tests(isph_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 60)

@@ -14,6 +14,8 @@
 
 #include "isph/cases/builder.hpp"
 #include "isph/cases/names.hpp"
+#include "isph/hypre/hypre_solver.hpp"
+#include "isph/hypre/parcsr.hpp"
 #include "isph/hypre/solver_choice.hpp"
 #include "isph/ppe/assembly.hpp"
 #include "isph/ppe/linear_solver.hpp"
@@ -207,6 +209,41 @@ isph::SparseMatrix perturbed(const isph::SparseMatrix& A, double eps) {
   for (Eigen::Index k = 0; k < B.nonZeros(); ++k)
     B.valuePtr()[k] *= 1.0 + eps * std::sin(static_cast<double>(k));
   return B;
+}
+
+TEST(HypreMatrix, OneRankBorrowsThePpeRowsAndCopiesOthers) {
+  // The assembled PPE holds each row's diagonal first: on one rank hypre's diagonal block is
+  // the matrix's own arrays (no copy). The same matrix with its rows by column is copied
+  // (hypre wants the diagonal first). Both give the matrix's product, and giving a borrowed
+  // matrix back leaves it untouched.
+  isph::ensure_hypre_initialised();
+  const isph::PpeSystem sys = still_water_system();
+  const isph::SparseMatrix& A = sys.matrix;
+  const int n = static_cast<int>(A.rows());
+  for (int i = 0; i < n; ++i) ASSERT_EQ(A.innerIndexPtr()[A.outerIndexPtr()[i]], i) << "row " << i;
+  isph::SparseMatrix sorted;
+  isph::rows_by_column(A, sorted);
+  const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(n, -1.0, 2.0);
+  const Eigen::VectorXd y = A * x;
+  const isph::SparseMatrix before = A;
+  for (const isph::SparseMatrix* M : std::vector<const isph::SparseMatrix*>{&A, &sorted}) {
+    std::vector<int> ends;
+    isph::row_ends(*M, ends);
+    hypre_ParCSRMatrix* P = isph::to_parcsr(MPI_COMM_SELF, isph::row_block(*M, ends, 0, n));
+    hypre_CSRMatrix* diag = hypre_ParCSRMatrixDiag(P);
+    EXPECT_EQ(hypre_CSRMatrixData(diag) == M->valuePtr(), M == &A);
+    EXPECT_EQ(hypre_CSRMatrixJ(diag) == M->innerIndexPtr(), M == &A);
+    hypre_ParVector* px = isph::make_par_vector(MPI_COMM_SELF, n, 0, n);
+    hypre_ParVector* py = isph::make_par_vector(MPI_COMM_SELF, n, 0, n);
+    std::copy_n(x.data(), n, isph::local_values(px));
+    hypre_ParCSRMatrixMatvec(1.0, P, px, 0.0, py);
+    const Eigen::Map<const Eigen::VectorXd> hy(isph::local_values(py), n);
+    EXPECT_LE((hy - y).norm(), 1e-12 * y.norm());
+    hypre_ParVectorDestroy(px);
+    hypre_ParVectorDestroy(py);
+    isph::destroy_parcsr(P);
+  }
+  EXPECT_EQ((A - before).norm(), 0.0);
 }
 
 TEST(HypreReuse, SameSizeReusesAndNewSizeRebuilds) {

@@ -119,7 +119,7 @@ double AmgKrylov::residual(const SparseMatrix* A, const Eigen::VectorXd* b, cons
 
 void AmgKrylov::load(const LocalRows& rows, const double* b, const double* x) {
   const int m = rows.hi - rows.lo;
-  if (A_) hypre_ParCSRMatrixDestroy(A_);
+  destroy_parcsr(A_);
   A_ = to_parcsr(comm_, rows);
   if (rows_ != rows.n || lo_ != rows.lo || hi_ != rows.hi) {
     for (hypre_ParVector** v : {&b_, &x_, &r_}) {
@@ -207,7 +207,7 @@ void AmgKrylov::destroy_amg() {
 }
 
 void AmgKrylov::destroy_system() {
-  if (A_) hypre_ParCSRMatrixDestroy(A_);
+  destroy_parcsr(A_);
   for (hypre_ParVector* v : {b_, x_, r_})
     if (v) hypre_ParVectorDestroy(v);
   A_ = nullptr;

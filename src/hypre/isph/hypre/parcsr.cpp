@@ -24,9 +24,44 @@ LocalRows row_block(const SparseMatrix& A, const std::vector<int>& ends, int lo,
   return rows;
 }
 
+namespace {
+
+// All n rows on this rank, stored end to end (compressed), each with its diagonal first: the
+// layout of hypre's diagonal block already.
+bool whole_in_hypre_layout(const LocalRows& R) {
+  if (R.lo != 0 || R.hi != R.n) return false;
+  for (int i = 0; i < R.n; ++i)
+    if (R.end[i] != R.begin[i + 1] || R.end[i] == R.begin[i] || R.col[R.begin[i]] != i)
+      return false;
+  return true;
+}
+
+}  // namespace
+
 // The off-process columns are numbered by their place in the sorted list of such columns.
 hypre_ParCSRMatrix* to_parcsr(MPI_Comm comm, const LocalRows& R) {
   const int m = R.hi - R.lo;
+  if (whole_in_hypre_layout(R)) {  // borrow the caller's arrays: no copy of the matrix
+    HYPRE_BigInt starts[2] = {0, R.n};
+    const int nnz = R.begin[m];
+    hypre_ParCSRMatrix* P = hypre_ParCSRMatrixCreate(comm, R.n, R.n, starts, starts, 0, 0, 0);
+    hypre_ParCSRMatrixInitialize(P);  // an empty diagonal block is allocated: replace it
+    hypre_CSRMatrix* diag = hypre_ParCSRMatrixDiag(P);
+    hypre_TFree(hypre_CSRMatrixI(diag), hypre_CSRMatrixMemoryLocation(diag));
+    hypre_TFree(hypre_CSRMatrixJ(diag), hypre_CSRMatrixMemoryLocation(diag));
+    hypre_TFree(hypre_CSRMatrixData(diag), hypre_CSRMatrixMemoryLocation(diag));
+    // hypre reads these arrays and never writes them; destroy_parcsr gives them back.
+    hypre_CSRMatrixI(diag) = const_cast<int*>(R.begin);
+    hypre_CSRMatrixJ(diag) = const_cast<int*>(R.col);
+    hypre_CSRMatrixData(diag) = const_cast<double*>(R.val);
+    hypre_CSRMatrixNumNonzeros(diag) = nnz;
+    hypre_CSRMatrixOwnsData(diag) = 0;
+    hypre_CSRMatrixSetRownnz(diag);
+    hypre_ParCSRMatrixSetNumNonzeros(P);
+    hypre_ParCSRMatrixSetDNumNonzeros(P);
+    hypre_MatvecCommPkgCreate(P);
+    return P;
+  }
   // Row offsets of both blocks (a sequential pass that also collects the off-process
   // columns), then the rows in parallel. The diagonal block holds each row's diagonal, an
   // explicit zero where the row has none (never the case for the PPE).
@@ -92,6 +127,17 @@ hypre_ParCSRMatrix* to_parcsr(MPI_Comm comm, const LocalRows& R) {
   hypre_ParCSRMatrixSetDNumNonzeros(P);
   hypre_MatvecCommPkgCreate(P);
   return P;
+}
+
+void destroy_parcsr(hypre_ParCSRMatrix* P) {
+  if (!P) return;
+  hypre_CSRMatrix* diag = hypre_ParCSRMatrixDiag(P);
+  if (diag && !hypre_CSRMatrixOwnsData(diag)) {  // borrowed: hypre would free I regardless
+    hypre_CSRMatrixI(diag) = nullptr;
+    hypre_CSRMatrixJ(diag) = nullptr;
+    hypre_CSRMatrixData(diag) = nullptr;
+  }
+  hypre_ParCSRMatrixDestroy(P);
 }
 
 hypre_ParVector* make_par_vector(MPI_Comm comm, int n, int lo, int hi) {

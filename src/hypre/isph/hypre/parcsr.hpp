@@ -34,8 +34,12 @@ LocalRows row_block(const SparseMatrix& A, const std::vector<int>& ends, int lo,
 
 // rows.lo..rows.hi in hypre's ParCSR form on comm: columns in [lo, hi) go to the diagonal
 // block (the diagonal first in each row, as hypre's smoothers expect), the others to the
-// off-process block. Owned by the caller (hypre_ParCSRMatrixDestroy).
+// off-process block. When the rows are the whole system, stored end to end with each
+// diagonal first (the PPE matrix on one rank), the diagonal block borrows their arrays
+// instead of copying them: they must then outlive every use of the result. Owned by the
+// caller (destroy_parcsr).
 hypre_ParCSRMatrix* to_parcsr(MPI_Comm comm, const LocalRows& rows);
+void destroy_parcsr(hypre_ParCSRMatrix* P);
 
 // A vector over rows [lo, hi) of n, owned by the caller (hypre_ParVectorDestroy).
 hypre_ParVector* make_par_vector(MPI_Comm comm, int n, int lo, int hi);

@@ -169,7 +169,8 @@ void assemble_ppe(const PpeAssemblyInput& in, PpeSystem& sys) {
         chained[static_cast<std::size_t>(i)] = 1;
         continue;
       }
-      int m = 0;
+      const int first = 1;  // cols[0]: the diagonal, written last
+      int m = first;
       double diag = 0.0, rhs = -in.source[static_cast<std::size_t>(a)], offsum = 0.0;
       const double rho_a = p.density[a];
       const Vec2 xa = p.position[a];  // a copy: the stores below might alias the positions
@@ -195,22 +196,23 @@ void assemble_ppe(const PpeAssemblyInput& in, PpeSystem& sys) {
         offsum += c;
         ++m;
       }
-      // Sort by column and merge duplicates (several dummies share an owner).
-      // Insertion sort: rows are short.
-      for (int k = 1; k < m; ++k) {
+      // The diagonal first, then the neighbours by column with duplicates merged (several
+      // dummies share an owner): hypre's layout, which its smoothers expect and the solve on
+      // one rank reads in place. Insertion sort: rows are short.
+      for (int k = first + 1; k < m; ++k) {
         const int ck = cols[k];
         const double vk = vals[k];
         int l = k - 1;
-        for (; l >= 0 && cols[l] > ck; --l) {
+        for (; l >= first && cols[l] > ck; --l) {
           cols[l + 1] = cols[l];
           vals[l + 1] = vals[l];
         }
         cols[l + 1] = ck;
         vals[l + 1] = vk;
       }
-      int w = 0;
-      for (int k = 0; k < m; ++k) {
-        if (w > 0 && cols[w - 1] == cols[k]) {
+      int w = first;
+      for (int k = first; k < m; ++k) {
+        if (w > first && cols[w - 1] == cols[k]) {
           vals[w - 1] += vals[k];
         } else {
           cols[w] = cols[k];
@@ -218,17 +220,10 @@ void assemble_ppe(const PpeAssemblyInput& in, PpeSystem& sys) {
           ++w;
         }
       }
-      // Insert the diagonal in order.
-      int pos = 0;
-      while (pos < w && cols[pos] < i) ++pos;
-      for (int k = w; k > pos; --k) {
-        cols[k] = cols[k - 1];
-        vals[k] = vals[k - 1];
-      }
-      cols[pos] = i;
-      vals[pos] = diag > 0.0 ? diag : 1.0;  // an isolated particle: p_a = source-free 0
+      cols[0] = i;
+      vals[0] = diag > 0.0 ? diag : 1.0;  // an isolated particle: p_a = source-free 0
       if (diag <= 0.0) rhs = 0.0;
-      row_nnz[static_cast<std::size_t>(i)] = w + 1;
+      row_nnz[static_cast<std::size_t>(i)] = w;
       sys.rhs[i] = rhs;
       // Strictly diagonally dominant rows (touching a p = 0 condition) seed the singularity
       // check; an isolated row (p_a = 0) is one too.
@@ -254,6 +249,30 @@ void assemble_ppe(const PpeAssemblyInput& in, PpeSystem& sys) {
   outer[n] = w;
   A.resizeNonZeros(w);
   sys.anchored = anchor_detached_groups(sys, chained);
+}
+
+void rows_by_column(const SparseMatrix& A, SparseMatrix& sorted) {
+  sorted = A;
+  const int n = static_cast<int>(sorted.rows());
+  const int* outer = sorted.outerIndexPtr();
+  const int* row_nnz = sorted.innerNonZeroPtr();  // null when compressed
+  int* col = sorted.innerIndexPtr();
+  double* val = sorted.valuePtr();
+  for (int i = 0; i < n; ++i) {
+    const int lo = outer[i], hi = row_nnz ? lo + row_nnz[i] : outer[i + 1];
+    // Insertion sort: rows are short, and only the diagonal is out of place.
+    for (int k = lo + 1; k < hi; ++k) {
+      const int ck = col[k];
+      const double vk = val[k];
+      int l = k - 1;
+      for (; l >= lo && col[l] > ck; --l) {
+        col[l + 1] = col[l];
+        val[l + 1] = val[l];
+      }
+      col[l + 1] = ck;
+      val[l + 1] = vk;
+    }
+  }
 }
 
 void zero_floating_pins(const PpeSystem& sys, Eigen::VectorXd& x) {

@@ -23,7 +23,9 @@ inline double ppe_source(double theta, double rest_density, double density_star,
 }
 
 struct PpeSystem {
-  SparseMatrix matrix;  // rows: -(Eq. 19 operator), positive diagonal
+  // Rows: -(Eq. 19 operator), positive diagonal. Each row holds its diagonal first, then its
+  // other entries by column (hypre's layout; see rows_by_column for Eigen's).
+  SparseMatrix matrix;
   Eigen::VectorXd rhs;
   // One row per active fluid and wall particle, in particle order, so the numbering changes
   // only when particles are re-sorted or leave the flow (and a preconditioner built for an
@@ -73,6 +75,10 @@ void zero_floating_minima(const PpeSystem& sys, Eigen::VectorXd& x);
 // Shifts a start vector of each anchored group so that its pinned unknown is 0, as the
 // solution has it (a warm start that differs by a constant converges slowly).
 void zero_floating_pins(const PpeSystem& sys, Eigen::VectorXd& x);
+
+// A copy of A with every row's entries by column, as Eigen's factorisations expect (the PPE
+// rows hold the diagonal first).
+void rows_by_column(const SparseMatrix& A, SparseMatrix& sorted);
 
 // Pressure of a dummy particle given its owner's pressure.
 inline double dummy_pressure(DummyPressure mode, double owner_pressure, double rest_density,

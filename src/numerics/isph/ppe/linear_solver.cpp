@@ -26,14 +26,15 @@ class EigenBiCGSTAB final : public LinearSolver {
     if (auto zero = zero_rhs(b, x)) return *zero;
     SolveReport r;
     auto t0 = Clock::now();
-    solver_.compute(A);
+    rows_by_column(A, sorted_);
+    solver_.compute(sorted_);
     r.setup_seconds = seconds_since(t0);
     t0 = Clock::now();
     Eigen::VectorXd guess = x;
     x = solver_.solveWithGuess(b, guess);
     r.solve_seconds = seconds_since(t0);
     r.iterations = static_cast<int>(solver_.iterations());
-    r.residual = relative_residual(A, b, x);
+    r.residual = relative_residual(sorted_, b, x);
     r.converged = solver_.info() == Eigen::Success && std::isfinite(r.residual);
     return r;
   }
@@ -41,6 +42,7 @@ class EigenBiCGSTAB final : public LinearSolver {
 
  private:
   Eigen::BiCGSTAB<SparseMatrix, Preconditioner> solver_;
+  SparseMatrix sorted_;  // the caller's matrix, rows by column
   std::string name_;
 };
 
