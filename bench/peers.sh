@@ -3,8 +3,9 @@
 # fluid particles), 1 s simulated, 1 thread, no particle output. isph runs the shipped case
 # (mixed source term); the peers, when their builds are given, run our input files for them
 # (SPlisHSPlasH DFSPH with its example scene's settings and with its code defaults,
-# DualSPHysics WCSPH with the Verlet and the Symplectic step). Prints wall-clock, CPU time,
-# steps and each run's wall-clock relative to isph's, fastest of R passes.
+# DualSPHysics WCSPH with the Verlet and the Symplectic step). Prints wall-clock, CPU time
+# (user + sys), steps and each run's wall-clock and CPU time relative to isph's (each the
+# fastest of R passes), then the peers' versions as their logs give them.
 #
 # Usage: bench/peers.sh [-b BUILD_DIR] [-r REPEATS] [-s SPLISHSPLASH_DIR] [-d DUALSPHYSICS_DIR]
 #                       [-i PEER_INPUTS_DIR] [-c "dfsph_ex dfsph dsph_verlet dsph"]
@@ -79,6 +80,8 @@ num = lambda pat: float(re.search(pat, log).group(1))
 print(round(num(r"Total number: Time step size: ([0-9.eE+-]+)") / num(r"Average number: Time step size: ([0-9.eE+-]+)")))
 PY
 }
+# The solver's version line and that of the GenCase that wrote the case, from the solver's log.
+dsph_versions() { sed -n -e 's/^\(DualSPHysics5 v.*\)/# \1/p' -e 's/^XML-App: \(GenCase .*\)/# \1/p' "$1" | head -2; }
 dsph_steps() { sed -n 's/.*Steps of simulation\.*: *\([0-9,]*\).*/\1/p' "$1/log" | tr -d , | head -1; }
 
 isph_run() {
@@ -94,6 +97,7 @@ sph_run() {  # label scene-file
   sed "s|\"[^\"]*UnitBox.obj\"|\"$sph/data/models/UnitBox.obj\"|" "$inputs/$2" > "$scene"
   timed "$1" "$work/$1" sph_steps "$sph/bin/SPHSimulator" --no-gui --stopAt 1.0 \
     --output-dir "$work/$1/o" "$scene"
+  sed -n 's/.*\(SPlisHSPlasH version: .*\)/# \1/p' "$work/$1/log" | head -1 >> "$work/versions"
 }
 
 # GenCase once per definition (not timed), then the CPU solver.
@@ -110,9 +114,11 @@ dsph_run() {  # label definition-file
   fi
   timed "$1" "$work/$1" dsph_steps "$solver" -name "$case/DamBreak2D_1p6" -dirout "$work/$1/o" \
     -ompthreads:1 -svres:1
+  dsph_versions "$work/$1/log" >> "$work/versions"
 }
 
-echo "# machine: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores; $("$isph" --version 2>&1); 1 thread each"
+echo "# machine: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(getconf _NPROCESSORS_ONLN) cores; $("$isph" --version 2>&1)" \
+  "($(git -C "$root" rev-parse --short HEAD 2> /dev/null || echo "no git")); 1 thread each"
 echo "# load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 for ((r = 1; r <= repeats; ++r)); do
   isph_run
@@ -132,21 +138,26 @@ echo "# load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
 
 /usr/bin/python3 - "$results" <<'PY'
 import sys
-best = {}
+best = {}  # label -> [fastest wall, fastest CPU, steps of the fastest wall]
 for line in open(sys.argv[1]):
     label, wall, cpu, steps = line.split()
-    if label not in best or float(wall) < best[label][0]:
-        best[label] = (float(wall), float(cpu), steps)
+    wall, cpu = float(wall), float(cpu)
+    b = best.setdefault(label, [wall, cpu, steps])
+    if wall < b[0]:
+        b[0], b[2] = wall, steps
+    b[1] = min(b[1], cpu)
+ratio = lambda x, ref: f"{x / ref:.2f}x" if ref else "-"
 print()
-print("| code | wall s | CPU s | steps | wall / isph's |")
-print("|---|---|---|---|---|")
-ref = best.get("isph-mixed", (0,))[0]
+print("| code | wall s | CPU s | steps | wall / isph's | CPU / isph's |")
+print("|---|---|---|---|---|---|")
+ref = best.get("isph-mixed", [0, 0])
 for label, (wall, cpu, steps) in best.items():
-    print(f"| {label} | {wall:.1f} | {cpu:.1f} | {steps} | {wall / ref:.2f}x |" if ref else
-          f"| {label} | {wall:.1f} | {cpu:.1f} | {steps} | - |")
+    print(f"| {label} | {wall:.1f} | {cpu:.1f} | {steps} | {ratio(wall, ref[0])} | {ratio(cpu, ref[1])} |")
 print()
-print("(fastest of the passes; wall-clock of the whole process, DualSPHysics' GenCase not included)")
+print("(wall and CPU each the fastest of the passes; the whole process, DualSPHysics' GenCase not")
+print(" included. On a shared machine the CPU ratio is the one to read.)")
 PY
+[[ -s "$work/versions" ]] && { echo; sort -u "$work/versions"; }
 if [[ -z "$sph$dsph" ]]; then
   echo
   echo "isph only. For the peers give their builds: bench/peers.sh -s SPLISHSPLASH_DIR -d DUALSPHYSICS_DIR"
