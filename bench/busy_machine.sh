@@ -17,7 +17,7 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="${ISPH_ROOT:-$(dirname "$here")}"
 build="$root/build"
 repeats=3
-jobs="$(nproc)"
+jobs="$(getconf _NPROCESSORS_ONLN)"
 cases="hydrostatic lee"
 while getopts "b:r:j:c:h" opt; do
   case "$opt" in
@@ -79,7 +79,7 @@ measure() {  # load-label
   done
 }
 
-echo "# machine: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores; $("$isph" --version 2>&1)"
+echo "# machine: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(getconf _NPROCESSORS_ONLN) cores; $("$isph" --version 2>&1)"
 echo "# load average before: $(cut -d' ' -f1-3 /proc/loadavg); OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-unset} GOMP_SPINCOUNT=${GOMP_SPINCOUNT:-unset}; extra: ${extra[*]:-none}"
 measure idle
 for ((j = 0; j < jobs; ++j)); do

@@ -20,7 +20,7 @@ flags="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fn
 cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug \
   -DISPH_BUILD_FUZZ=ON -DISPH_BUILD_TESTS=OFF -DISPH_BUILD_BENCH=OFF \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" >/dev/null
-cmake --build build-fuzz --target fuzz_case -j"$(nproc)"
+cmake --build build-fuzz --target fuzz_case -j"$(getconf _NPROCESSORS_ONLN)"
 
 seeds=build-fuzz/seeds corpus=build-fuzz/corpus artifacts=build-fuzz/artifacts
 rm -rf "$seeds"

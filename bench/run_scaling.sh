@@ -47,7 +47,7 @@ case_file="$root/cases/dambreak_lee2011.toml"
 [[ -x /usr/bin/time ]] || { echo "run_scaling: /usr/bin/time not found (apt-get install time)" >&2; exit 2; }
 mkdir -p "$out"
 
-echo "# machine: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores"
+echo "# machine: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(getconf _NPROCESSORS_ONLN) cores"
 echo "# isph: $("$isph" --version 2>&1), case: $case_file, solver ranks = threads: $([[ $match_ranks == 1 ]] && echo yes || echo no), extra: ${extra[*]:-none}"
 
 results="$out/results.jsonl"

@@ -10,7 +10,7 @@ tools/deps.sh
 flags="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all -O1 -g"
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DISPH_BUILD_BENCH=OFF \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" >/dev/null
-cmake --build build-asan -j"$(nproc)"
+cmake --build build-asan -j"$(getconf _NPROCESSORS_ONLN)"
 # Open MPI and hypre are not instrumented and keep some memory until exit: leaks are not
 # checked (detect_leaks=0); every other ASan and UBSan report stops the test that hit it.
 export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:halt_on_error=1

@@ -14,4 +14,4 @@ cache=build/CMakeCache.txt
 if [[ ! -f "$cache" ]] || ! grep -qx 'CMAKE_BUILD_TYPE:STRING=Release' "$cache"; then
   cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 fi
-cmake --build build -- -j"$(nproc)"
+cmake --build build -- -j"$(getconf _NPROCESSORS_ONLN)"

@@ -48,7 +48,7 @@ out=$(cd "$out" && pwd)
 # a case this small (a few thousand particles) separate processes scale almost perfectly,
 # while OpenMP threads inside one run gain much less (short loops, serial solver parts).
 max_jobs=2
-if (($(nproc) < max_jobs)); then max_jobs=$(nproc); fi
+if (($(getconf _NPROCESSORS_ONLN) < max_jobs)); then max_jobs=$(getconf _NPROCESSORS_ONLN); fi
 export OMP_NUM_THREADS=1
 
 declare -A term_of=() started=() code=()
