@@ -41,6 +41,7 @@ add_library(isph_numerics
   src/numerics/isph/boundary/walls.cpp
   src/numerics/isph/cases/builder.cpp
   src/numerics/isph/cases/solitary_wave.cpp
+  src/numerics/isph/cases/stream_function_wave.cpp
   src/numerics/isph/cases/names.cpp
   src/numerics/isph/ppe/assembly.cpp
   src/numerics/isph/ppe/linear_solver.cpp

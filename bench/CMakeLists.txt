@@ -11,3 +11,6 @@ target_link_libraries(hypre_laplacian PRIVATE ${HYPRE_LIBRARY} MPI::MPI_CXX)
 # Convergence tables of the verification cases (docs/verification.md, bench/verification.sh).
 add_executable(verification_rates verification_rates.cpp)
 target_link_libraries(verification_rates PRIVATE isph_io fmt::fmt)
+# The speed of the fully nonlinear solitary wave, for bench/solitary_flat.sh.
+add_executable(solitary_celerity solitary_celerity.cpp)
+target_link_libraries(solitary_celerity PRIVATE isph_numerics)

@@ -19,6 +19,7 @@ add_executable(isph_unit_tests
   test_stages.cpp
   test_docs.cpp
   test_elliptic_drop.cpp
+  test_solitary_wave.cpp
   test_readers.cpp
 )
 # `ctest -L validation`: whole cases run to a time, the solvers on real systems, and the

@@ -222,6 +222,7 @@ Case flat_solitary(double d, double ratio, double dx, double length, double cres
   w.depth = d;
   w.crest_x = crest;
   w.still_water_level = d;
+  w.theory = SolitaryTheory::first_order;  // these tests measure the first-order start
   c.solitary_wave = w;
   return c;
 }

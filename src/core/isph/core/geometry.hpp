@@ -47,13 +47,20 @@ struct WaveGaugeSpec {
   double x = 0.0;
 };
 
-// Initial solitary wave (first-order Boussinesq, see cases/solitary_wave.hpp):
-// eta = H sech^2(k (x - x0)), k = sqrt(3H / (4 d^3)), c = sqrt(g (d + H)).
+// Which solution starts an initial solitary wave (see cases/solitary_wave.hpp):
+// - first_order: Boussinesq's eta = H sech^2(k (x - x0)), k = sqrt(3H / (4 d^3)),
+//   c = sqrt(g (d + H)), the start of Gui et al.'s Robertson cases;
+// - fully_nonlinear: the exact solitary wave of the Euler equations, computed by the Fourier
+//   stream-function method (cases/stream_function_wave.hpp), with its pressure.
+enum class SolitaryTheory { first_order, fully_nonlinear };
+
+// Initial solitary wave.
 struct SolitaryWaveSpec {
   double height = 0.0;             // H, m
   double depth = 0.0;              // d, still-water depth under the wave, m
   double crest_x = 0.0;            // x0, m
   double still_water_level = 0.0;  // y of the still-water surface; defaults to depth (bed at y = 0)
+  SolitaryTheory theory = SolitaryTheory::fully_nonlinear;
 };
 
 // Initial Taylor-Green vortex on a square period of side L ([domain] periodic in x and y),

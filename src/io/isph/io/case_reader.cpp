@@ -658,6 +658,12 @@ CaseFile read_case_table(toml::table root, const std::string& path,
       w.depth = t.positive("depth");
       w.crest_x = t.number("crest_x");
       w.still_water_level = t.number("still_water_level", w.depth);
+      w.theory = t.choice("theory", w.theory);
+      if (w.theory == SolitaryTheory::fully_nonlinear && w.height > 0.6 * w.depth)
+        fail(ctx, "initial.solitary_wave.height", t.node("height"),
+             fmt::format("H/d = {:.3g} exceeds 0.6, the highest wave theory = \"fully_nonlinear\" "
+                         "computes; use theory = \"first_order\"",
+                         w.height / w.depth));
       if (w.height > 0.8 * w.depth)
         fail(ctx, "initial.solitary_wave.height", t.node("height"),
              fmt::format("H/d = {:.3g} exceeds 0.8 (no solitary wave that high exists)",
@@ -940,7 +946,8 @@ toml::table case_to_table(const CaseFile& c, bool resolved_paths) {
     initial.insert("solitary_wave", toml::table{{"height", w.height},
                                                 {"depth", w.depth},
                                                 {"crest_x", w.crest_x},
-                                                {"still_water_level", w.still_water_level}});
+                                                {"still_water_level", w.still_water_level},
+                                                {"theory", name_of(w.theory)}});
   }
   if (c.taylor_green) initial.insert("taylor_green", toml::table{{"speed", c.taylor_green->speed}});
   if (c.elliptic_drop) {

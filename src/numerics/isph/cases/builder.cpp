@@ -120,7 +120,10 @@ BuiltCase build_case(const Case& c) {
   for (std::size_t i = 0; i < p.n_fluid; ++i) {
     p.position[i] = fluid[i];
     p.kind[i] = Kind::fluid;
-    if (wave) p.velocity[i] = wave->velocity(fluid[i]);
+    if (wave) {
+      p.velocity[i] = wave->velocity(fluid[i]);
+      if (auto pi = wave->pressure(fluid[i], c.fluid.rest_density)) p.pressure[i] = *pi;
+    }
   }
   if (c.taylor_green) {  // [domain] is periodic in x and y with a square period (case_reader)
     const TaylorGreenVortex tg{c.taylor_green->speed,

@@ -82,6 +82,12 @@ struct NameTable<Shifting> {
                                       Named<Shifting>{"lind2012", Shifting::lind2012}};
 };
 template <>
+struct NameTable<SolitaryTheory> {
+  static constexpr std::array entries{
+      Named<SolitaryTheory>{"fully_nonlinear", SolitaryTheory::fully_nonlinear},
+      Named<SolitaryTheory>{"first_order", SolitaryTheory::first_order}};
+};
+template <>
 struct NameTable<FluidSide> {
   static constexpr std::array entries{Named<FluidSide>{"left", FluidSide::left},
                                       Named<FluidSide>{"right", FluidSide::right}};

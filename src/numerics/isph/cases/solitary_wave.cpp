@@ -7,15 +7,34 @@ namespace isph {
 
 SolitaryWave::SolitaryWave(const SolitaryWaveSpec& spec, double gravity)
     : spec_(spec),
+      gravity_(gravity),
       k_(std::sqrt(3.0 * spec.height / (4.0 * spec.depth * spec.depth * spec.depth))),
-      c_(std::sqrt(gravity * (spec.depth + spec.height))) {}
+      c_(std::sqrt(gravity * (spec.depth + spec.height))) {
+  if (spec.theory == SolitaryTheory::fully_nonlinear) {
+    exact_ = std::make_shared<const StreamFunctionSolitaryWave>(spec.height / spec.depth);
+    c_ = exact_->celerity() * std::sqrt(gravity * spec.depth);
+  }
+}
 
 double SolitaryWave::elevation(double x) const {
+  if (exact_) return spec_.depth * exact_->elevation((x - spec_.crest_x) / spec_.depth);
   const double s = 1.0 / std::cosh(k_ * (x - spec_.crest_x));
   return spec_.height * s * s;
 }
 
+std::optional<double> SolitaryWave::pressure(Vec2 r, double rest_density) const {
+  if (!exact_) return std::nullopt;
+  const double d = spec_.depth;
+  return rest_density * gravity_ * d *
+         exact_->pressure((r.x - spec_.crest_x) / d, (r.y - bed_level()) / d);
+}
+
 Vec2 SolitaryWave::velocity(Vec2 r) const {
+  if (exact_) {
+    const double d = spec_.depth;
+    return std::sqrt(gravity_ * d) *
+           exact_->velocity((r.x - spec_.crest_x) / d, (r.y - bed_level()) / d);
+  }
   const double theta = k_ * (r.x - spec_.crest_x);
   const double eta = elevation(r.x);
   const double d = spec_.depth;
