@@ -2,10 +2,12 @@
 """Crest height and speed of a solitary wave from a run's gauges.csv (bench/solitary_flat.sh).
 
 For each gauge: the still-water reading is the last gauge's first reading (the wave has not
-reached it; it carries the gauge's lattice bias, about -0.05 dx); the crest is the vertex of a
-least-squares parabola through the readings above 90 % of the gauge's peak, which gives the
-crest height (above still water) and its time. The speed is the least-squares slope of gauge
-position against crest time over all gauges, and also between neighbouring gauges.
+reached it; it carries the gauge's lattice bias, about -0.05 dx); the crest height (above still
+water) is the vertex of a least-squares parabola through the readings above 90 % of the
+gauge's peak, and the wave's time at the gauge the centroid in time of the reading above half
+the peak (a crest that flattens or sharpens moves its vertex, not that centroid). The speed
+is the least-squares slope of gauge position against that time over all gauges, and also
+between neighbouring gauges. A gauge the wave has not passed by the end is left out.
 
 usage: solitary_flat.py RUN_DIR H C [--x-scale S]   (H in m, C the solution's speed in m/s;
 gauge names are x<position in m / S>)
@@ -25,13 +27,18 @@ def crests(run, height):
     for k in names:
         y = np.array([float(r[k]) for r in rows]) - still
         i = int(np.argmax(y))
-        if t[i] >= t[-1] - 1e-9 or y[i] < 0.5 * height:
-            continue  # the crest has not passed this gauge
+        if y[i] < 0.5 * height or y[-1] > 0.5 * y[i]:
+            continue  # the wave has not passed this gauge
         sel = np.nonzero(y > 0.9 * y[i])[0]
         sel = sel[(sel >= i - 200) & (sel <= i + 200)]
         a, b, c = np.polyfit(t[sel] - t[i], y[sel], 2)
-        tc = -b / (2 * a)
-        out.append((k, t[i] + tc, c - b * b / (4 * a)))
+        lo, hi = i, i  # the passage: the readings around the peak above half of it
+        while lo > 0 and y[lo - 1] > 0.5 * y[i]:
+            lo -= 1
+        while hi + 1 < len(y) and y[hi + 1] > 0.5 * y[i]:
+            hi += 1
+        w = y[lo:hi + 1] - 0.5 * y[i]
+        out.append((k, float(np.sum(w * t[lo:hi + 1]) / np.sum(w)), c - b * b / (4 * a)))
     return out
 
 

@@ -6,7 +6,8 @@
 #   bench/solitary_flat.sh [SPACING ...]       (default 0.025 0.0125)
 # SCALE=0.25 runs the case scaled by Froude similarity (lengths x SCALE, times x sqrt(SCALE),
 # spacings x SCALE: the same d/dx and the same flow, viscosity aside). Runs go to $OUT (default
-# results/solitary_flat); THEORIES="fully_nonlinear first_order" by default.
+# results/solitary_flat); THEORIES="fully_nonlinear first_order" by default; SETS="key=value ..."
+# adds overrides to every run (and TAG=name to the run folders' names).
 set -euo pipefail
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 out=${OUT:-$repo/results/solitary_flat}
@@ -25,9 +26,10 @@ if [[ $s != 1 ]]; then
     --set "time.end=$(/usr/bin/python3 -c "print(4.8 * $s ** 0.5)")")
   for i in 0 1 2 3 4; do scale_args+=(--set "wave_gauge.$i.x=$(L $((4 + 2 * i)).0)"); done
 fi
+for kv in ${SETS:-}; do scale_args+=(--set "$kv"); done
 for dx in "${spacings[@]}"; do
   for theory in ${THEORIES:-fully_nonlinear first_order}; do
-    run=$out/s${s}_dx${dx}_$theory
+    run=$out/s${s}_dx${dx}_$theory${TAG:+_$TAG}
     "$repo/build/isph" run "$repo/cases/verification/solitary_flat.toml" --out "$run" --overwrite \
       --set "particles.spacing=$(L "$dx")" --set "initial.solitary_wave.theory=$theory" \
       "${scale_args[@]}" >"$run.log" 2>&1 || echo "$run: exit $?"

@@ -3,6 +3,7 @@
 # per source term, with its error against the exact solution (bench/verification_rates) and
 # a log-log plot (tools/plot_verification.py). One table per argument, all by default:
 #   bench/verification.sh [taylor_green] [poiseuille] [couette] [hydrostatic] [elliptic_drop]
+#                         [solitary_flat]   (not in the default set: bench/solitary_flat.sh)
 # Tables and CSVs go to $OUT (default results/verification), figures to docs/results/verification.
 set -euo pipefail
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -58,6 +59,9 @@ for t in "${tables[@]}"; do
       /usr/bin/python3 "$repo/tools/plot_verification.py" "$out/elliptic_drop.csv" \
         "$out/elliptic_drop_mixed.csv" --time 0.008 --out "$figs/elliptic_drop.png" \
         --title "Elliptic drop, h = 2 dx: semi-axis b error at t = 0.008 s"
+      ;;
+    solitary_flat)
+      OUT=$out/solitary_flat "$repo/bench/solitary_flat.sh" | tee "$out/solitary_flat.md"
       ;;
     *) echo "unknown table $t" >&2; exit 2 ;;
   esac

@@ -31,6 +31,7 @@ add_executable(isph_validation_tests
   test_mutations.cpp
   test_physics.cpp
   test_paper_cases.cpp
+  test_solitary_flat.cpp
   test_defaults.cpp
   test_resume.cpp
   test_verification.cpp

@@ -9,6 +9,7 @@
 #include <limits>
 #include <map>
 
+#include "crest_track.hpp"
 #include "isph/boundary/walls.hpp"
 #include "isph/cases/builder.hpp"
 #include "isph/cases/solitary_wave.hpp"
@@ -356,47 +357,12 @@ TEST(PaperSolitaryWave, KeepsSpeedAndHeightOverTenDepths) {
   Simulation sim(c);
   const double H = ratio * d, speed = std::sqrt(9.81 * (d + H));
   const double t_end = travel / speed;
-  std::vector<double> ts, crest, top;
-  long step = 0;
-  while (sim.time() < t_end) {
-    sim.step();
-    if (++step % 10 != 0) continue;
-    const auto e = sim.wave_elevations();
-    std::size_t k = 0;
-    for (std::size_t i = 0; i < e.size(); ++i)
-      if (e[i] > e[k]) k = i;
-    const double peak = e[k] - d;
-    // The main hump: the gauges around the maximum that read more than half of it.
-    std::size_t lo = k, hi = k;
-    while (lo > 0 && e[lo - 1] - d > 0.5 * peak) --lo;
-    while (hi + 1 < e.size() && e[hi + 1] - d > 0.5 * peak) ++hi;
-    double sw = 0.0, sx = 0.0;
-    for (std::size_t i = lo; i <= hi; ++i) {
-      sw += e[i] - d;
-      sx += (e[i] - d) * xs[i];
-    }
-    ts.push_back(sim.time());
-    crest.push_back(sx / sw);
-    top.push_back(peak);
-  }
+  const test::CrestTrack track = test::track_crest(sim, xs, d, t_end);
+  const std::vector<double>& ts = track.time;
+  const std::vector<double>& crest = track.position;
   ASSERT_GE(ts.size(), 20u);
-  double mt = 0.0, mx = 0.0;
-  for (std::size_t i = 0; i < ts.size(); ++i) {
-    mt += ts[i];
-    mx += crest[i];
-  }
-  mt /= static_cast<double>(ts.size());
-  mx /= static_cast<double>(ts.size());
-  double sxy = 0.0, sxx = 0.0;
-  for (std::size_t i = 0; i < ts.size(); ++i) {
-    sxy += (ts[i] - mt) * (crest[i] - mx);
-    sxx += (ts[i] - mt) * (ts[i] - mt);
-  }
-  const double measured = sxy / sxx;
-  double height = 0.0;
-  std::size_t last = 0;
-  for (std::size_t i = ts.size() - ts.size() / 10; i < ts.size(); ++i, ++last) height += top[i];
-  height /= static_cast<double>(last);
+  const double measured = track.speed(0, ts.size());
+  const double height = track.mean_height(ts.size() - ts.size() / 10, ts.size());
   RecordProperty("speed_ratio", std::to_string(measured / speed));
   RecordProperty("height_ratio", std::to_string(height / H));
   std::printf(

@@ -103,10 +103,9 @@ TEST(SolitaryWaveExact, CaseWaveIsScaledFromTheUnitWave) {
   EXPECT_NEAR(wave.celerity(), unit.celerity() * std::sqrt(g * 0.4), 1e-12);
   EXPECT_NEAR(wave.surface(3.0), 0.48, 1e-12);
   EXPECT_NEAR(wave.elevation(3.0 + 0.4 * 1.5), 0.4 * unit.elevation(1.5), 1e-12);
-  EXPECT_NEAR(wave.velocity({3.0 + 0.4, 0.2}).x,
-              std::sqrt(g * 0.4) * unit.velocity(1.0, 0.5).x, 1e-12);
-  EXPECT_NEAR(*wave.pressure({3.0, 0.0}, 1000.0), 1000.0 * g * 0.4 * unit.pressure(0.0, 0.0),
-              1e-9);
+  EXPECT_NEAR(wave.velocity({3.0 + 0.4, 0.2}).x, std::sqrt(g * 0.4) * unit.velocity(1.0, 0.5).x,
+              1e-12);
+  EXPECT_NEAR(*wave.pressure({3.0, 0.0}, 1000.0), 1000.0 * g * 0.4 * unit.pressure(0.0, 0.0), 1e-9);
   EXPECT_NEAR(wave.elevation(40.0), 0.0, 1e-15);
   spec.theory = isph::SolitaryTheory::first_order;
   EXPECT_FALSE(isph::SolitaryWave(spec, g).pressure({3.0, 0.0}, 1000.0).has_value());
