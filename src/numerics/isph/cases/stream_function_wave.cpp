@@ -34,7 +34,10 @@ StreamFunctionSolitaryWave::StreamFunctionSolitaryWave(double ratio, int modes,
     : ratio_(ratio),
       length_(length_factor / std::sqrt(0.75 * ratio)),
       k_(2.0 * kPi / length_),
-      n_(modes > 0 ? modes : 80) {
+      n_(modes > 0      ? modes
+         : ratio <= 0.3 ? 80
+         : ratio <= 0.5 ? 120
+                        : 160) {
   if (!(ratio > 0.0 && ratio < 0.8))
     throw std::runtime_error("solitary wave: H/d must lie in (0, 0.8)");
   const int n = n_;
@@ -85,23 +88,18 @@ StreamFunctionSolitaryWave::StreamFunctionSolitaryWave(double ratio, int modes,
     const double target = ratio * step / steps;
     if (step > 1) {  // the previous wave scaled to the new height
       for (std::size_t i = 0; i <= 2 * un; ++i) {
-        if (i <= un) z[i] = 1.0 + (z[i] - 1.0) * target / h;
-        else z[i] *= target / h;
+        if (i <= un)
+          z[i] = 1.0 + (z[i] - 1.0) * target / h;
+        else
+          z[i] *= target / h;
       }
     }
     h = target;
     ratio_ = h;
     double norm = 1.0;
     for (int it = 0; it < 40; ++it) {
-      norm = residual(z, f);
+      norm = residual(z, f, &jac);
       if (norm < 1e-13) break;
-      for (std::size_t i = 0; i < size; ++i) {
-        std::vector<double> zp = z, fp(size);
-        const double e = 1e-7 * std::max(1.0, std::abs(z[i]));
-        zp[i] += e;
-        residual(zp, fp);
-        for (std::size_t r = 0; r < size; ++r) jac(r, i) = (fp[r] - f[r]) / e;
-      }
       const Eigen::VectorXd dz =
           jac.partialPivLu().solve(-Eigen::Map<const Eigen::VectorXd>(f.data(), f.size()));
       for (std::size_t i = 0; i < size; ++i) z[i] += dz(static_cast<Eigen::Index>(i));
@@ -127,32 +125,60 @@ StreamFunctionSolitaryWave::StreamFunctionSolitaryWave(double ratio, int modes,
   }
 }
 
-double StreamFunctionSolitaryWave::residual(const std::vector<double>& z,
-                                            std::vector<double>& f) const {
+double StreamFunctionSolitaryWave::residual(const std::vector<double>& z, std::vector<double>& f,
+                                            Eigen::MatrixXd* jac) const {
   const int n = n_;
   const auto un = static_cast<std::size_t>(n);
   const double u0 = z[2 * un + 1], q = z[2 * un + 2], r = z[2 * un + 3];
+  const auto ib = [&](std::size_t j) { return static_cast<Eigen::Index>(un + j); };
+  const auto iu = static_cast<Eigen::Index>(2 * un + 1);
   std::vector<double> sh, ch;
+  if (jac) jac->setZero();
   double norm = 0.0;
   for (int m = 0; m <= n; ++m) {
     const auto um = static_cast<std::size_t>(m);
+    const auto r1 = static_cast<Eigen::Index>(m), r2 = static_cast<Eigen::Index>(un + 1 + um);
     const double eta = z[um];
     hyperbolic(k_, eta, n, sh, ch);
-    double psi = -u0 * eta, u = -u0, v = 0.0;
+    // psi, u, v at (x_m, eta_m) and the y-derivatives of u and v (for the Jacobian).
+    double psi = -u0 * eta, u = -u0, v = 0.0, uy = 0.0, vy = 0.0;
     for (int j = 1; j <= n; ++j) {
       const auto uj = static_cast<std::size_t>(j);
-      const double bj = z[un + uj], jk = j * k_;
       const std::size_t t = um * (un + 1) + uj;
-      const double cs = cos_[t], sn = sin_[t];
+      const double bj = z[un + uj], jk = j * k_, cs = cos_[t], sn = sin_[t];
       psi += bj * sh[uj] * cs;
       u += jk * bj * ch[uj] * cs;
       v += jk * bj * sh[uj] * sn;
+      uy += jk * jk * bj * sh[uj] * cs;
+      vy += jk * jk * bj * ch[uj] * sn;
     }
     f[um] = psi + q;
     f[un + 1 + um] = 0.5 * (u * u + v * v) + eta - r;
+    if (!jac) continue;
+    auto& a = *jac;
+    // d/d eta_m: dpsi/dy = u; d(u^2 + v^2)/2 / dy = u u_y + v v_y.
+    a(r1, r1) = u;
+    a(r2, r1) = u * uy + v * vy + 1.0;
+    for (int j = 1; j <= n; ++j) {
+      const auto uj = static_cast<std::size_t>(j);
+      const std::size_t t = um * (un + 1) + uj;
+      const double jk = j * k_, cs = cos_[t], sn = sin_[t];
+      a(r1, ib(uj)) = sh[uj] * cs;
+      a(r2, ib(uj)) = u * jk * ch[uj] * cs + v * jk * sh[uj] * sn;
+    }
+    a(r1, iu) = -eta;
+    a(r2, iu) = -u;
+    a(r1, iu + 1) = 1.0;
+    a(r2, iu + 2) = -1.0;
   }
   f[2 * un + 2] = z[un] - 1.0;
   f[2 * un + 3] = z[0] - z[un] - ratio_;
+  if (jac) {
+    const auto last = static_cast<Eigen::Index>(2 * un + 2);
+    (*jac)(last, static_cast<Eigen::Index>(un)) = 1.0;
+    (*jac)(last + 1, 0) = 1.0;
+    (*jac)(last + 1, static_cast<Eigen::Index>(un)) = -1.0;
+  }
   for (double x : f) norm = std::max(norm, std::abs(x));
   return norm;
 }
@@ -214,7 +240,8 @@ double StreamFunctionSolitaryWave::dynamic_residual(double x) const {
 double StreamFunctionSolitaryWave::trough_velocity() const {
   const double x = 0.5 * length_;
   double spread = 0.0;
-  for (double y : {0.0, 0.5, 1.0}) spread = std::max(spread, std::abs(moving_velocity(x, y).x + c_));
+  for (double y : {0.0, 0.5, 1.0})
+    spread = std::max(spread, std::abs(moving_velocity(x, y).x + c_));
   return spread;
 }
 

@@ -15,12 +15,13 @@
 // (u^2 + v^2)/2 + eta_m = R (zero pressure on it), the trough depth eta_N = 1 and the crest
 // height eta_0 - eta_N = H/d. The wavelength L is so long (L = 24 / kappa0, kappa0 = sqrt(3H/4)
 // the first-order decay rate, about 62 d at H/d = 0.2) that the trough is still water to
-// round-off: each crest is a solitary wave. Newton's method, the Jacobian by differences,
+// round-off: each crest is a solitary wave. Newton's method with the exact Jacobian,
 // steps up in H from a small wave whose start is the first-order sech^2 profile.
 //
 // In the lab frame the wave travels in +x at c = Q / eta_N (the trough's fluid at rest):
 // velocity (u + c, v); the pressure follows from Bernoulli's equation of the steady flow,
 // p = R - y - (u^2 + v^2)/2.
+#include <Eigen/Core>
 #include <vector>
 
 #include "isph/core/vec2.hpp"
@@ -29,7 +30,8 @@ namespace isph {
 
 class StreamFunctionSolitaryWave {
  public:
-  // ratio = H/d in (0, 0.8); modes N (0: the default, enough for round-off at H/d <= 0.6).
+  // ratio = H/d in (0, 0.8); modes N (0: the default, 80 up to H/d = 0.3, 120 to 0.5, 160
+  // above: the surface conditions then hold to 5e-11 between the collocation points).
   // Throws std::runtime_error if Newton's method does not converge.
   explicit StreamFunctionSolitaryWave(double ratio, int modes = 0, double length_factor = 24.0);
 
@@ -54,12 +56,14 @@ class StreamFunctionSolitaryWave {
   Vec2 moving_velocity(double x, double y) const;
   double stream_function(double x, double y) const;
   double surface(double x) const;  // eta(x) above the bed, x in [0, L/2]
-  double residual(const std::vector<double>& z, std::vector<double>& f) const;
+  // The equations' residuals at z and, given jac, their Jacobian; returns max |f|.
+  double residual(const std::vector<double>& z, std::vector<double>& f,
+                  Eigen::MatrixXd* jac = nullptr) const;
 
   double ratio_, length_, k_, c_ = 0.0, u_ = 0.0, q_ = 0.0, r_ = 0.0;
   int n_;
-  std::vector<double> b_;    // B_1..B_N (b_[0] unused)
-  std::vector<double> eta_;  // cosine coefficients of eta(x), 0..N
+  std::vector<double> b_;          // B_1..B_N (b_[0] unused)
+  std::vector<double> eta_;        // cosine coefficients of eta(x), 0..N
   std::vector<double> cos_, sin_;  // cos, sin(j m pi / N) at [m (N + 1) + j]
 };
 
