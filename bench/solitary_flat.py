@@ -4,7 +4,7 @@
 For each gauge: the still-water reading is the last gauge's first reading (the wave has not
 reached it; it carries the gauge's lattice bias, about -0.05 dx); the crest height (above still
 water) is the vertex of a least-squares parabola through the readings above 90 % of the
-gauge's peak, and the wave's time at the gauge the centroid in time of the reading above half
+gauge's peak (the highest reading where that vertex falls outside them), and the wave's time at the gauge the centroid in time of the reading above half
 the peak (a crest that flattens or sharpens moves its vertex, not that centroid). The speed
 is the least-squares slope of gauge position against that time over all gauges, and also
 between neighbouring gauges. A gauge the wave has not passed by the end is left out.
@@ -32,13 +32,17 @@ def crests(run, height):
         sel = np.nonzero(y > 0.9 * y[i])[0]
         sel = sel[(sel >= i - 200) & (sel <= i + 200)]
         a, b, c = np.polyfit(t[sel] - t[i], y[sel], 2)
+        vertex = -b / (2 * a) if a < 0 else np.inf
+        # A crest that is not one smooth hump there (a flat or double top) gives no vertex
+        # inside the readings: take the highest reading instead.
+        top = c - b * b / (4 * a) if t[sel[0]] <= t[i] + vertex <= t[sel[-1]] else y[i]
         lo, hi = i, i  # the passage: the readings around the peak above half of it
         while lo > 0 and y[lo - 1] > 0.5 * y[i]:
             lo -= 1
         while hi + 1 < len(y) and y[hi + 1] > 0.5 * y[i]:
             hi += 1
         w = y[lo:hi + 1] - 0.5 * y[i]
-        out.append((k, float(np.sum(w * t[lo:hi + 1]) / np.sum(w)), c - b * b / (4 * a)))
+        out.append((k, float(np.sum(w * t[lo:hi + 1]) / np.sum(w)), top))
     return out
 
 
