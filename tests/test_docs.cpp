@@ -147,6 +147,16 @@ TEST(CaseFileDocs, EveryNamedChoiceListsTheCodesNames) {
   expect_names<isph::DummyPressure>("boundary", "dummy_pressure");
   expect_names<isph::Shifting>("stabilisation", "shifting");
   expect_names<isph::FluidSide>("wall", "fluid_side");
+  expect_names<isph::SolitaryTheory>("initial.solitary_wave", "theory");
+}
+
+// The initial solitary wave's optional key with a fixed default (the others are required or
+// default to another key's value).
+TEST(CaseFileDocs, SolitaryWaveTheoryDefaultAsTheCodeHasIt) {
+  const auto docs = documented_keys();
+  ASSERT_TRUE(docs.count("initial.solitary_wave"));
+  const std::string& text = docs.at("initial.solitary_wave").at("theory").fallback;
+  EXPECT_EQ(text, "`\"" + std::string(isph::name_of(isph::SolitaryWaveSpec{}.theory)) + "\"`");
 }
 
 }  // namespace
