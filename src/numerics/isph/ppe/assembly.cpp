@@ -9,6 +9,22 @@ namespace isph {
 
 namespace {
 
+// Entries [first, last) of a row by column, their values with them. Insertion sort: rows are
+// short (and in rows_by_column only the diagonal is out of place).
+void sort_by_column(int* col, double* val, int first, int last) {
+  for (int k = first + 1; k < last; ++k) {
+    const int ck = col[k];
+    const double vk = val[k];
+    int l = k - 1;
+    for (; l >= first && col[l] > ck; --l) {
+      col[l + 1] = col[l];
+      val[l + 1] = val[l];
+    }
+    col[l + 1] = ck;
+    val[l + 1] = vk;
+  }
+}
+
 // Rows whose chain of off-diagonal links never reaches a strictly diagonally dominant row
 // (one touching a p = 0 condition) form singular groups. The matrix is nonsingular when
 // every row is chained to such a row (weakly chained diagonal dominance); pin one unknown
@@ -198,18 +214,8 @@ void assemble_ppe(const PpeAssemblyInput& in, PpeSystem& sys) {
       }
       // The diagonal first, then the neighbours by column with duplicates merged (several
       // dummies share an owner): hypre's layout, which its smoothers expect and the solve on
-      // one rank reads in place. Insertion sort: rows are short.
-      for (int k = first + 1; k < m; ++k) {
-        const int ck = cols[k];
-        const double vk = vals[k];
-        int l = k - 1;
-        for (; l >= first && cols[l] > ck; --l) {
-          cols[l + 1] = cols[l];
-          vals[l + 1] = vals[l];
-        }
-        cols[l + 1] = ck;
-        vals[l + 1] = vk;
-      }
+      // one rank reads in place.
+      sort_by_column(cols, vals, first, m);
       int w = first;
       for (int k = first; k < m; ++k) {
         if (w > first && cols[w - 1] == cols[k]) {
@@ -260,18 +266,7 @@ void rows_by_column(const SparseMatrix& A, SparseMatrix& sorted) {
   double* val = sorted.valuePtr();
   for (int i = 0; i < n; ++i) {
     const int lo = outer[i], hi = row_nnz ? lo + row_nnz[i] : outer[i + 1];
-    // Insertion sort: rows are short, and only the diagonal is out of place.
-    for (int k = lo + 1; k < hi; ++k) {
-      const int ck = col[k];
-      const double vk = val[k];
-      int l = k - 1;
-      for (; l >= lo && col[l] > ck; --l) {
-        col[l + 1] = col[l];
-        val[l + 1] = val[l];
-      }
-      col[l + 1] = ck;
-      val[l + 1] = vk;
-    }
+    sort_by_column(col, val, lo, hi);
   }
 }
 
