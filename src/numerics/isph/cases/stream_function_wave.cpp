@@ -31,8 +31,7 @@ void hyperbolic(double k, double y, int n, std::vector<double>& s, std::vector<d
 
 StreamFunctionSolitaryWave::StreamFunctionSolitaryWave(double ratio, int modes,
                                                        double length_factor)
-    : ratio_(ratio),
-      length_(length_factor / std::sqrt(0.75 * ratio)),
+    : length_(length_factor / std::sqrt(0.75 * ratio)),
       k_(2.0 * kPi / length_),
       n_(modes > 0      ? modes
          : ratio <= 0.3 ? 80
@@ -50,9 +49,8 @@ StreamFunctionSolitaryWave::StreamFunctionSolitaryWave(double ratio, int modes,
   sin_.resize((un + 1) * (un + 1));
   for (int m = 0; m <= n; ++m)
     for (int j = 0; j <= n; ++j) {
-      const std::size_t t = static_cast<std::size_t>(m) * (un + 1) + static_cast<std::size_t>(j);
-      cos_[t] = std::cos(j * m * kPi / n);
-      sin_[t] = std::sin(j * m * kPi / n);
+      cos_[cs_at(m, j)] = std::cos(j * m * kPi / n);
+      sin_[cs_at(m, j)] = std::sin(j * m * kPi / n);
     }
 
   // The first, small wave: the first-order profile; B_j and Q from the kinematic condition
@@ -72,7 +70,7 @@ StreamFunctionSolitaryWave::StreamFunctionSolitaryWave(double ratio, int modes,
       const double eta = z[static_cast<std::size_t>(m)];
       hyperbolic(k_, eta, n, sh, ch);
       for (int j = 1; j <= n; ++j)
-        a(m, j - 1) = sh[static_cast<std::size_t>(j)] * std::cos(j * m * kPi / n);
+        a(m, j - 1) = sh[static_cast<std::size_t>(j)] * cos_[cs_at(m, j)];
       a(m, n) = 1.0;
       rhs(m) = u0 * eta;
     }
@@ -95,10 +93,9 @@ StreamFunctionSolitaryWave::StreamFunctionSolitaryWave(double ratio, int modes,
       }
     }
     h = target;
-    ratio_ = h;
     double norm = 1.0;
     for (int it = 0; it < 40; ++it) {
-      norm = residual(z, f, &jac);
+      norm = residual(z, target, f, &jac);
       if (norm < 1e-13) break;
       const Eigen::VectorXd dz =
           jac.partialPivLu().solve(-Eigen::Map<const Eigen::VectorXd>(f.data(), f.size()));
@@ -119,14 +116,13 @@ StreamFunctionSolitaryWave::StreamFunctionSolitaryWave(double ratio, int modes,
   for (int j = 0; j <= n; ++j) {
     double sum = 0.0;
     for (int m = 0; m <= n; ++m)
-      sum += (m == 0 || m == n ? 0.5 : 1.0) * z[static_cast<std::size_t>(m)] *
-             std::cos(j * m * kPi / n);
+      sum += (m == 0 || m == n ? 0.5 : 1.0) * z[static_cast<std::size_t>(m)] * cos_[cs_at(m, j)];
     eta_[static_cast<std::size_t>(j)] = (j == 0 || j == n ? 0.5 : 1.0) * 2.0 / n * sum;
   }
 }
 
-double StreamFunctionSolitaryWave::residual(const std::vector<double>& z, std::vector<double>& f,
-                                            Eigen::MatrixXd* jac) const {
+double StreamFunctionSolitaryWave::residual(const std::vector<double>& z, double height,
+                                            std::vector<double>& f, Eigen::MatrixXd* jac) const {
   const int n = n_;
   const auto un = static_cast<std::size_t>(n);
   const double u0 = z[2 * un + 1], q = z[2 * un + 2], r = z[2 * un + 3];
@@ -144,7 +140,7 @@ double StreamFunctionSolitaryWave::residual(const std::vector<double>& z, std::v
     double psi = -u0 * eta, u = -u0, v = 0.0, uy = 0.0, vy = 0.0;
     for (int j = 1; j <= n; ++j) {
       const auto uj = static_cast<std::size_t>(j);
-      const std::size_t t = um * (un + 1) + uj;
+      const std::size_t t = cs_at(m, j);
       const double bj = z[un + uj], jk = j * k_, cs = cos_[t], sn = sin_[t];
       psi += bj * sh[uj] * cs;
       u += jk * bj * ch[uj] * cs;
@@ -161,7 +157,7 @@ double StreamFunctionSolitaryWave::residual(const std::vector<double>& z, std::v
     a(r2, r1) = u * uy + v * vy + 1.0;
     for (int j = 1; j <= n; ++j) {
       const auto uj = static_cast<std::size_t>(j);
-      const std::size_t t = um * (un + 1) + uj;
+      const std::size_t t = cs_at(m, j);
       const double jk = j * k_, cs = cos_[t], sn = sin_[t];
       a(r1, ib(uj)) = sh[uj] * cs;
       a(r2, ib(uj)) = u * jk * ch[uj] * cs + v * jk * sh[uj] * sn;
@@ -172,7 +168,7 @@ double StreamFunctionSolitaryWave::residual(const std::vector<double>& z, std::v
     a(r2, iu + 2) = -1.0;
   }
   f[2 * un + 2] = z[un] - 1.0;
-  f[2 * un + 3] = z[0] - z[un] - ratio_;
+  f[2 * un + 3] = z[0] - z[un] - height;
   if (jac) {
     const auto last = static_cast<Eigen::Index>(2 * un + 2);
     (*jac)(last, static_cast<Eigen::Index>(un)) = 1.0;

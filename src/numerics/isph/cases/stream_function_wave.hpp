@@ -35,7 +35,6 @@ class StreamFunctionSolitaryWave {
   // Throws std::runtime_error if Newton's method does not converge.
   explicit StreamFunctionSolitaryWave(double ratio, int modes = 0, double length_factor = 24.0);
 
-  double ratio() const { return ratio_; }
   int modes() const { return n_; }
   double wavelength() const { return length_; }
   double celerity() const { return c_; }  // c / sqrt(g d)
@@ -56,11 +55,17 @@ class StreamFunctionSolitaryWave {
   Vec2 moving_velocity(double x, double y) const;
   double stream_function(double x, double y) const;
   double surface(double x) const;  // eta(x) above the bed, x in [0, L/2]
-  // The equations' residuals at z and, given jac, their Jacobian; returns max |f|.
-  double residual(const std::vector<double>& z, std::vector<double>& f,
+  // The equations' residuals at z for a crest `height` above the trough and, given jac, their
+  // Jacobian; returns max |f|.
+  double residual(const std::vector<double>& z, double height, std::vector<double>& f,
                   Eigen::MatrixXd* jac = nullptr) const;
+  // Index of cos, sin(j m pi / N) in cos_, sin_.
+  std::size_t cs_at(int m, int j) const {
+    return static_cast<std::size_t>(m) * (static_cast<std::size_t>(n_) + 1) +
+           static_cast<std::size_t>(j);
+  }
 
-  double ratio_, length_, k_, c_ = 0.0, u_ = 0.0, q_ = 0.0, r_ = 0.0;
+  double length_, k_, c_ = 0.0, u_ = 0.0, q_ = 0.0, r_ = 0.0;
   int n_;
   std::vector<double> b_;          // B_1..B_N (b_[0] unused)
   std::vector<double> eta_;        // cosine coefficients of eta(x), 0..N
