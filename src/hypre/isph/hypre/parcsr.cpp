@@ -36,6 +36,16 @@ bool whole_in_hypre_layout(const LocalRows& R) {
   return true;
 }
 
+// The counts and the communication pattern hypre derives from filled blocks.
+hypre_ParCSRMatrix* completed(hypre_ParCSRMatrix* P) {
+  hypre_CSRMatrixSetRownnz(hypre_ParCSRMatrixDiag(P));
+  hypre_CSRMatrixSetRownnz(hypre_ParCSRMatrixOffd(P));
+  hypre_ParCSRMatrixSetNumNonzeros(P);
+  hypre_ParCSRMatrixSetDNumNonzeros(P);
+  hypre_MatvecCommPkgCreate(P);
+  return P;
+}
+
 }  // namespace
 
 // The off-process columns are numbered by their place in the sorted list of such columns.
@@ -56,11 +66,7 @@ hypre_ParCSRMatrix* to_parcsr(MPI_Comm comm, const LocalRows& R) {
     hypre_CSRMatrixData(diag) = const_cast<double*>(R.val);
     hypre_CSRMatrixNumNonzeros(diag) = nnz;
     hypre_CSRMatrixOwnsData(diag) = 0;
-    hypre_CSRMatrixSetRownnz(diag);
-    hypre_ParCSRMatrixSetNumNonzeros(P);
-    hypre_ParCSRMatrixSetDNumNonzeros(P);
-    hypre_MatvecCommPkgCreate(P);
-    return P;
+    return completed(P);
   }
   // Row offsets of both blocks (a sequential pass that also collects the off-process
   // columns), then the rows in parallel. The diagonal block holds each row's diagonal, an
@@ -121,12 +127,7 @@ hypre_ParCSRMatrix* to_parcsr(MPI_Comm comm, const LocalRows& R) {
       }
     }
   }
-  hypre_CSRMatrixSetRownnz(diag);
-  hypre_CSRMatrixSetRownnz(offd);
-  hypre_ParCSRMatrixSetNumNonzeros(P);
-  hypre_ParCSRMatrixSetDNumNonzeros(P);
-  hypre_MatvecCommPkgCreate(P);
-  return P;
+  return completed(P);
 }
 
 void destroy_parcsr(hypre_ParCSRMatrix* P) {
