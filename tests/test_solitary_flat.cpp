@@ -43,7 +43,7 @@ Measured run(const std::string& theory) {
   // The exact wave's speed is the reference for both starts.
   SolitaryWaveSpec exact = *c.solitary_wave;
   exact.theory = SolitaryTheory::fully_nonlinear;
-  const double speed = SolitaryWave(exact, 9.81).celerity();
+  const double speed = SolitaryWave(exact, norm(c.fluid.gravity)).celerity();
   Simulation sim(c);
   const double still = sim.wave_elevations().back();  // the wave's tail there is 1e-7 H
   const test::CrestTrack track =
