@@ -79,10 +79,8 @@ TEST(SchemePresets, ResolveAsDocumented) {
 // about 0.5 s and the run-up) with no particle lost and none behind a wall line.
 class SchemaOnlyDamBreak : public ::testing::TestWithParam<std::string> {};
 
-TEST_P(SchemaOnlyDamBreak, KeepsEveryParticle) {
-  TempDir dir;
-  const isph::Case c =
-      isph::read_case(schema_only_dam_break(dir), {"ppe.source_term=" + GetParam()});
+// Runs the case to its end and checks that no particle was lost and none is behind a wall line.
+void expect_every_particle_kept(const isph::Case& c) {
   isph::Simulation sim(c);
   while (sim.time() < c.time.end * (1 - 1e-12)) ASSERT_NO_THROW(sim.step()) << sim.time();
   EXPECT_EQ(sim.diagnostics().escaped, 0);
@@ -94,6 +92,22 @@ TEST_P(SchemaOnlyDamBreak, KeepsEveryParticle) {
         << "fluid particle " << a << " behind a wall line at (" << p.position[a].x << ", "
         << p.position[a].y << ")";
   }
+}
+
+TEST_P(SchemaOnlyDamBreak, KeepsEveryParticle) {
+  TempDir dir;
+  expect_every_particle_kept(
+      isph::read_case(schema_only_dam_break(dir), {"ppe.source_term=" + GetParam()}));
+}
+
+// Without the wall guard, Eq. 19's operator loses 1 (density), 1 (divergence) and 7 (mixed)
+// particles of this case through the walls by 1 s; with the exact projection blended in
+// (ppe.laplacian_share = 0.02, docs/numerics.md §5) the walls hold by themselves.
+TEST_P(SchemaOnlyDamBreak, ExactProjectionKeepsEveryParticleWithoutTheGuard) {
+  TempDir dir;
+  expect_every_particle_kept(isph::read_case(
+      schema_only_dam_break(dir), {"ppe.source_term=" + GetParam(),
+                                   "stabilisation.wall_guard=false", "ppe.laplacian_share=0.02"}));
 }
 
 INSTANTIATE_TEST_SUITE_P(SourceTerms, SchemaOnlyDamBreak,

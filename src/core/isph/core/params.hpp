@@ -79,6 +79,9 @@ struct PpeParams {
   double tolerance = 1e-6;    // relative residual (docs/performance.md, sixth round)
   int max_iterations = 2000;
   double eta_over_h = 0.1;  // eta = 0.1 h in Eq. 19
+  // Eq. 19's share of the PPE operator; the rest is the divergence of Eq. 17's correction (the
+  // exact projection, docs/numerics.md §5). 1: the paper's operator.
+  double laplacian_share = 1.0;
 
   // The free-surface criterion in force: "auto" is the density criterion where the density
   // part of the source dominates (theta >= 0.2: density, and mixed with a large theta), the

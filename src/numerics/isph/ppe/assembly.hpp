@@ -55,6 +55,9 @@ struct PpeAssemblyInput {
   double eta2;
   DummyPressure dummy_pressure;
   Vec2 gravity;
+  // Eq. 19's share of the operator; below 1 the rest is the exact projection's rows
+  // (ppe/exact_projection.hpp).
+  double laplacian_share = 1.0;
 };
 
 // One equation per fluid and wall particle that is not on the free surface:

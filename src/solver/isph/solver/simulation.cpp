@@ -259,7 +259,7 @@ void Simulation::assemble_pressure() {
   StageTimer timer(times_.assembly);
   const double eta = case_.ppe.eta_over_h * kernel_.smoothing_length();
   assemble_ppe({p_, state_.pairs, state_.source, case_.fluid.rest_density, eta * eta,
-                case_.boundary.dummy_pressure, case_.fluid.gravity},
+                case_.boundary.dummy_pressure, case_.fluid.gravity, case_.ppe.laplacian_share},
                ppe_);
 }
 

@@ -1,0 +1,124 @@
+#include "isph/ppe/exact_projection.hpp"
+
+#include <algorithm>
+#include <utility>
+#include <vector>
+
+namespace isph {
+
+namespace {
+
+// One row's entries summed by column, in a dense array over the unknowns (cleared as read).
+struct RowAccumulator {
+  std::vector<double> value;
+  std::vector<std::uint8_t> used;
+  std::vector<int> cols;
+
+  explicit RowAccumulator(int n) : value(static_cast<std::size_t>(n), 0.0),
+                                   used(static_cast<std::size_t>(n), 0) {}
+  void add(int col, double v) {
+    if (!used[static_cast<std::size_t>(col)]) {
+      used[static_cast<std::size_t>(col)] = 1;
+      cols.push_back(col);
+    }
+    value[static_cast<std::size_t>(col)] += v;
+  }
+};
+
+}  // namespace
+
+void blend_exact_projection(const PpeAssemblyInput& in, double share, PpeSystem& sys) {
+  const Particles& p = in.particles;
+  const KernelPairs& pairs = in.pairs;
+  SparseMatrix& A = sys.matrix;
+  const int n = static_cast<int>(A.rows());
+  const bool hydrostatic = in.dummy_pressure == DummyPressure::hydrostatic;
+  std::vector<std::uint8_t> keep(static_cast<std::size_t>(n), 0);  // rows left as Eq. 19's
+  for (int r : sys.floating_rows) keep[static_cast<std::size_t>(r)] = 1;
+  for (int i = 0; i < n; ++i)
+    if (p.free_surface[static_cast<std::size_t>(sys.particle_of[i])]) keep[i] = 1;
+
+  // Sum_b m_b F_xb r_xb for every fluid particle x: the p_x part of g_x.
+  std::vector<Vec2> self(p.n_fluid);
+  pairs.periodicity().with_separation([&](auto&& separation) {
+#pragma omp parallel for schedule(static)
+    for (std::size_t x = 0; x < p.n_fluid; ++x) {
+      Vec2 s;
+      for (int k = pairs.begin(x); k < pairs.end(x); ++k) {
+        const int b = pairs.neighbour(k);
+        s += (p.mass[b] * pairs.factor(k)) * separation(p.position[x], p.position[b]);
+      }
+      self[x] = s;
+    }
+  });
+
+  std::vector<int> outer(static_cast<std::size_t>(n) + 1, 0);
+  std::vector<int> inner;
+  std::vector<double> value;
+  inner.reserve(static_cast<std::size_t>(A.nonZeros()) * 4);
+  value.reserve(inner.capacity());
+  RowAccumulator acc(n);
+  pairs.periodicity().with_separation([&](auto&& separation) {
+    double rhs = 0.0;
+    // Adds the row's weight w on g_x: w . g_x, linear in the pressures around x.
+    auto add_g = [&](std::size_t x, Vec2 w) {
+      const double rx = p.density[x];
+      const int own = sys.unknown_of[x];
+      if (own >= 0 && !p.free_surface[x]) acc.add(own, dot(w, self[x]) / (rx * rx));
+      for (int k = pairs.begin(x); k < pairs.end(x); ++k) {
+        const int b = pairs.neighbour(k);
+        const double rb = p.density[b];
+        const double v =
+            dot(w, (p.mass[b] / (rb * rb) * pairs.factor(k)) * separation(p.position[x], p.position[b]));
+        int j = b;  // the particle whose pressure p_b is
+        if (p.kind[b] == Kind::dummy) {
+          j = p.owner[b];
+          if (hydrostatic) rhs -= v * in.rest_density * dot(in.gravity, p.position[b] - p.position[j]);
+        }
+        const int col = sys.unknown_of[j];
+        if (col >= 0 && !p.free_surface[j]) acc.add(col, v);
+      }
+    };
+    for (int i = 0; i < n; ++i) {
+      const int first = A.outerIndexPtr()[i], last = A.outerIndexPtr()[i + 1];
+      const std::size_t a = static_cast<std::size_t>(sys.particle_of[i]);
+      acc.cols.clear();
+      acc.add(i, 0.0);  // the diagonal first
+      for (int k = first; k < last; ++k)
+        acc.add(A.innerIndexPtr()[k], keep[i] ? A.valuePtr()[k] : share * A.valuePtr()[k]);
+      if (!keep[i]) {
+        rhs = -(1.0 - share) * in.source[a];
+        const double ra = p.density[a];
+        if (p.kind[a] == Kind::fluid) {
+          Vec2 wa;
+          for (int k = pairs.begin(a); k < pairs.end(a); ++k) {
+            const int c = pairs.neighbour(k);
+            wa += (p.mass[c] * pairs.factor(k) / ra) * separation(p.position[a], p.position[c]);
+          }
+          add_g(a, (1.0 - share) * wa);
+        }
+        for (int k = pairs.begin(a); k < pairs.end(a); ++k) {
+          const std::size_t c = static_cast<std::size_t>(pairs.neighbour(k));
+          if (c == a || p.kind[c] != Kind::fluid || !p.active[c]) continue;
+          add_g(c, (-(1.0 - share) * p.mass[c] * pairs.factor(k) / ra) *
+                       separation(p.position[a], p.position[c]));
+        }
+        sys.rhs[i] = share * sys.rhs[i] + rhs;
+      }
+      std::sort(acc.cols.begin() + 1, acc.cols.end());
+      for (int col : acc.cols) {
+        inner.push_back(col);
+        value.push_back(acc.value[static_cast<std::size_t>(col)]);
+        acc.value[static_cast<std::size_t>(col)] = 0.0;
+        acc.used[static_cast<std::size_t>(col)] = 0;
+      }
+      outer[static_cast<std::size_t>(i) + 1] = static_cast<int>(inner.size());
+    }
+  });
+  A.resizeNonZeros(static_cast<Eigen::Index>(inner.size()));
+  std::copy(outer.begin(), outer.end(), A.outerIndexPtr());
+  std::copy(inner.begin(), inner.end(), A.innerIndexPtr());
+  std::copy(value.begin(), value.end(), A.valuePtr());
+}
+
+}  // namespace isph
