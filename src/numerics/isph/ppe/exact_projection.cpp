@@ -14,8 +14,8 @@ struct RowAccumulator {
   std::vector<std::uint8_t> used;
   std::vector<int> cols;
 
-  explicit RowAccumulator(int n) : value(static_cast<std::size_t>(n), 0.0),
-                                   used(static_cast<std::size_t>(n), 0) {}
+  explicit RowAccumulator(int n)
+      : value(static_cast<std::size_t>(n), 0.0), used(static_cast<std::size_t>(n), 0) {}
   void add(int col, double v) {
     if (!used[static_cast<std::size_t>(col)]) {
       used[static_cast<std::size_t>(col)] = 1;
@@ -68,12 +68,13 @@ void blend_exact_projection(const PpeAssemblyInput& in, double share, PpeSystem&
       for (int k = pairs.begin(x); k < pairs.end(x); ++k) {
         const int b = pairs.neighbour(k);
         const double rb = p.density[b];
-        const double v =
-            dot(w, (p.mass[b] / (rb * rb) * pairs.factor(k)) * separation(p.position[x], p.position[b]));
+        const double v = dot(w, (p.mass[b] / (rb * rb) * pairs.factor(k)) *
+                                    separation(p.position[x], p.position[b]));
         int j = b;  // the particle whose pressure p_b is
         if (p.kind[b] == Kind::dummy) {
           j = p.owner[b];
-          if (hydrostatic) rhs -= v * in.rest_density * dot(in.gravity, p.position[b] - p.position[j]);
+          if (hydrostatic)
+            rhs -= v * in.rest_density * dot(in.gravity, p.position[b] - p.position[j]);
         }
         const int col = sys.unknown_of[j];
         if (col >= 0 && !p.free_surface[j]) acc.add(col, v);
