@@ -256,7 +256,7 @@ void assemble_ppe(const PpeAssemblyInput& in, PpeSystem& sys) {
   outer[n] = w;
   A.resizeNonZeros(w);
   sys.anchored = anchor_detached_groups(sys, chained);
-  if (in.laplacian_share < 1.0) blend_exact_projection(in, in.laplacian_share, sys);
+  if (in.laplacian_share < 1.0) blend_exact_projection(in, sys);
 }
 
 void rows_by_column(const SparseMatrix& A, SparseMatrix& sorted) {

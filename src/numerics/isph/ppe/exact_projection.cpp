@@ -27,7 +27,8 @@ struct RowAccumulator {
 
 }  // namespace
 
-void blend_exact_projection(const PpeAssemblyInput& in, double share, PpeSystem& sys) {
+void blend_exact_projection(const PpeAssemblyInput& in, PpeSystem& sys) {
+  const double share = in.laplacian_share;
   const Particles& p = in.particles;
   const KernelPairs& pairs = in.pairs;
   SparseMatrix& A = sys.matrix;
