@@ -201,8 +201,9 @@ void assemble_ppe(const PpeAssemblyInput& in, PpeSystem& sys) {
         int j = b;  // the particle whose pressure p_b is
         if (p.kind[b] == Kind::dummy) {
           j = p.owner[b];
-          if (in.dummy_pressure == DummyPressure::hydrostatic)
-            rhs += c * in.rest_density * dot(in.gravity, p.position[b] - p.position[j]);
+          if (in.dummy_pressure == DummyPressure::hydrostatic)  // the known part of p_b
+            rhs += c * dummy_pressure(in.dummy_pressure, 0.0, in.rest_density, in.gravity,
+                                      p.position[j], p.position[b]);
         }
         if (j == a) continue;  // p_a - p_a: no contribution
         diag += c;

@@ -1,7 +1,7 @@
 #include "isph/ppe/exact_projection.hpp"
 
 #include <algorithm>
-#include <utility>
+#include <cstdint>
 #include <vector>
 
 namespace isph {
@@ -74,8 +74,9 @@ void blend_exact_projection(const PpeAssemblyInput& in, PpeSystem& sys) {
         int j = b;  // the particle whose pressure p_b is
         if (p.kind[b] == Kind::dummy) {
           j = p.owner[b];
-          if (hydrostatic)
-            rhs -= v * in.rest_density * dot(in.gravity, p.position[b] - p.position[j]);
+          if (hydrostatic)  // the known part of p_b
+            rhs -= v * dummy_pressure(in.dummy_pressure, 0.0, in.rest_density, in.gravity,
+                                      p.position[j], p.position[b]);
         }
         const int col = sys.unknown_of[j];
         if (col >= 0 && !p.free_surface[j]) acc.add(col, v);
@@ -91,6 +92,9 @@ void blend_exact_projection(const PpeAssemblyInput& in, PpeSystem& sys) {
       if (!keep[i]) {
         rhs = -(1.0 - share) * in.source[a];
         const double ra = p.density[a];
+        // g_a's weight: self[a] / rho_a in exact arithmetic. Dividing inside the sum keeps the
+        // rounding the measurements were taken with; with the division outside, one particle
+        // of the density run of SchemaOnlyDamBreak ends 0.0007 m behind a wall line at 1 s.
         if (p.kind[a] == Kind::fluid) {
           Vec2 wa;
           for (int k = pairs.begin(a); k < pairs.end(a); ++k) {
