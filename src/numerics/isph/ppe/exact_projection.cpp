@@ -53,6 +53,35 @@ void blend_exact_projection(const PpeAssemblyInput& in, PpeSystem& sys) {
     }
   });
 
+  // Per pair (x, b) of a fluid particle x: g_x's weight on p_b, (m_b / rho_b^2) F_xb r_xb; the
+  // unknown p_b is (a dummy's is its wall particle's; -1 when p_b is not an unknown); and, with
+  // hydrostatic dummies, the known part of a dummy's p_b. Computed once per step, not once per
+  // row that reaches x.
+  const int fluid_pairs = p.n_fluid > 0 ? pairs.end(p.n_fluid - 1) : 0;
+  std::vector<Vec2> weight(static_cast<std::size_t>(fluid_pairs));
+  std::vector<int> column(static_cast<std::size_t>(fluid_pairs));
+  std::vector<double> known(hydrostatic ? static_cast<std::size_t>(fluid_pairs) : 0, 0.0);
+  pairs.periodicity().with_separation([&](auto&& separation) {
+#pragma omp parallel for schedule(static)
+    for (std::size_t x = 0; x < p.n_fluid; ++x)
+      for (int k = pairs.begin(x); k < pairs.end(x); ++k) {
+        const std::size_t kk = static_cast<std::size_t>(k);
+        const int b = pairs.neighbour(k);
+        const double rb = p.density[b];
+        weight[kk] =
+            (p.mass[b] / (rb * rb) * pairs.factor(k)) * separation(p.position[x], p.position[b]);
+        int j = b;  // the particle whose pressure p_b is
+        if (p.kind[b] == Kind::dummy) {
+          j = p.owner[b];
+          if (hydrostatic)
+            known[kk] = dummy_pressure(in.dummy_pressure, 0.0, in.rest_density, in.gravity,
+                                       p.position[j], p.position[b]);
+        }
+        const int col = sys.unknown_of[j];
+        column[kk] = col >= 0 && !p.free_surface[j] ? col : -1;
+      }
+  });
+
   std::vector<int> outer(static_cast<std::size_t>(n) + 1, 0);
   std::vector<int> inner;
   std::vector<double> value;
@@ -67,19 +96,10 @@ void blend_exact_projection(const PpeAssemblyInput& in, PpeSystem& sys) {
       const int own = sys.unknown_of[x];
       if (own >= 0 && !p.free_surface[x]) acc.add(own, dot(w, self[x]) / (rx * rx));
       for (int k = pairs.begin(x); k < pairs.end(x); ++k) {
-        const int b = pairs.neighbour(k);
-        const double rb = p.density[b];
-        const double v = dot(w, (p.mass[b] / (rb * rb) * pairs.factor(k)) *
-                                    separation(p.position[x], p.position[b]));
-        int j = b;  // the particle whose pressure p_b is
-        if (p.kind[b] == Kind::dummy) {
-          j = p.owner[b];
-          if (hydrostatic)  // the known part of p_b
-            rhs -= v * dummy_pressure(in.dummy_pressure, 0.0, in.rest_density, in.gravity,
-                                      p.position[j], p.position[b]);
-        }
-        const int col = sys.unknown_of[j];
-        if (col >= 0 && !p.free_surface[j]) acc.add(col, v);
+        const std::size_t kk = static_cast<std::size_t>(k);
+        const double v = dot(w, weight[kk]);
+        if (hydrostatic) rhs -= v * known[kk];  // the known part of p_b (0 but for dummies)
+        if (column[kk] >= 0) acc.add(column[kk], v);
       }
     };
     for (int i = 0; i < n; ++i) {
