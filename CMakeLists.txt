@@ -46,6 +46,7 @@ add_library(isph_numerics
   src/numerics/isph/ppe/assembly.cpp
   src/numerics/isph/ppe/exact_projection.cpp
   src/numerics/isph/ppe/linear_solver.cpp
+  src/numerics/isph/ppe/wall_tangent.cpp
   src/numerics/isph/diagnostics/measurements.cpp
   src/numerics/isph/diagnostics/wave_gauge.cpp
 )

@@ -9,6 +9,7 @@
 #include "isph/hypre/solver_choice.hpp"
 #include "isph/ppe/assembly.hpp"
 #include "isph/ppe/linear_solver.hpp"
+#include "isph/ppe/wall_tangent.hpp"
 #include "isph/sph/operators.hpp"
 #include "test_support.hpp"
 
@@ -317,4 +318,48 @@ TEST(Ppe, RenumberedOnlyWhenRowsChangeParticles) {
   EXPECT_TRUE(sys.renumbered);
   assemble();
   EXPECT_FALSE(sys.renumbered);
+}
+
+// ppe.wall_tangent = "fluid" (ppe/wall_tangent.hpp): fluid sliding along the bed at 1 m/s, on
+// particles moved off the lattice by up to 0.15 dx, makes a divergence at the bed's wall
+// particles from the tangential part of their neighbour sums alone (3.3 1/s at most here),
+// which Eq. 18 with the wall's own velocity sees and the fluid's mean tangential velocity
+// removes (4e-14 1/s). Bed particles 3 dx and more from a side wall, so that the wall and
+// dummy rows around them are regular.
+TEST(WallTangent, FluidSlidingAlongAWallMakesNoDivergenceThere) {
+  isph::Case c = isph::test::still_water_case(kWidth, kDepth, 0.02, 0.6);
+  isph::BuiltCase built = isph::build_case(c);
+  isph::Particles& p = built.particles;
+  const isph::Kernel kernel = c.kernel();
+  const double dx = c.particles.spacing;
+  std::uint32_t state = 12345u;  // a fixed sequence: the test is the same on every run
+  auto jitter = [&] {
+    state = state * 1664525u + 1013904223u;
+    return (static_cast<double>(state >> 8) / 16777216.0 - 0.5) * 0.3 * dx;
+  };
+  for (std::size_t a = 0; a < p.n_fluid; ++a) p.position[a] += Vec2{jitter(), jitter()};
+  isph::NeighbourList nbr;
+  nbr.build(p.position, p.active, p.n_rows(), kernel.support());
+  isph::KernelPairs pairs;
+  pairs.build(nbr, kernel, p.position, p.mass, std::span<double>(p.density.data(), p.n_rows()));
+  std::vector<Vec2> u(p.size());
+  for (std::size_t a = 0; a < p.n_fluid; ++a) u[a] = {1.0, 0.0};
+  std::vector<double> wall_velocity(p.n_rows());
+  isph::velocity_divergence(pairs, {p.position, p.mass, p.density}, u, wall_velocity);
+  std::vector<double> fluid_mean = wall_velocity;
+  std::vector<Vec2> load(p.n_rows());
+  isph::wall_tangent_loads(pairs, p, load);
+  isph::add_wall_tangent_divergence(pairs, p, load, u, fluid_mean);
+  double largest_wall = 0.0, largest_fluid = 0.0;
+  int bed = 0;
+  for (std::size_t a = p.first_wall(); a < p.n_rows(); ++a) {
+    const Vec2 x = p.position[a];
+    if (x.y > 0.0 || x.x < 3 * dx || x.x > kWidth - 3 * dx) continue;
+    ++bed;
+    largest_wall = std::max(largest_wall, std::abs(wall_velocity[a]));
+    largest_fluid = std::max(largest_fluid, std::abs(fluid_mean[a]));
+  }
+  ASSERT_GT(bed, 10);
+  EXPECT_GT(largest_wall, 1.0);
+  EXPECT_LT(largest_fluid, 1e-9);
 }

@@ -43,6 +43,9 @@ struct TimeParams {
 };
 
 enum class DummyPressure { wall, hydrostatic };
+// The tangential velocity a wall particle's PPE row takes as its own in the divergence
+// (Eq. 18): the wall's (the paper), or the mean of its fluid neighbours' (docs/numerics.md §5).
+enum class WallTangent { wall, fluid };
 enum class Preconditioner { ilut, jacobi };
 // The PPE linear solver: Eigen's BiCGSTAB (preconditioner below), hypre's BoomerAMG under a
 // Krylov method, or auto: Eigen below auto_crossover unknowns, hypre from there on.
@@ -82,6 +85,9 @@ struct PpeParams {
   // Eq. 19's share of the PPE operator; the rest is the divergence of Eq. 17's correction (the
   // exact projection, docs/numerics.md §5). 1: the paper's operator.
   double laplacian_share = 1.0;
+  // "fluid": fluid sliding along a wall makes no divergence in the wall particles' rows (the
+  // source and the exact projection's rows; corner particles keep the wall's velocity).
+  WallTangent wall_tangent = WallTangent::wall;
 
   // The free-surface criterion in force: "auto" is the density criterion where the density
   // part of the source dominates (theta >= 0.2: density, and mixed with a large theta), the

@@ -482,6 +482,7 @@ CaseFile read_case_table(toml::table root, const std::string& path,
     c.ppe.source_term = t.choice("source_term", d.ppe.source_term);
     c.ppe.theta = t.in_range("theta", 0.0, 1.0, d.ppe.theta);
     c.ppe.laplacian_share = t.in_range("laplacian_share", 0.0, 1.0, d.ppe.laplacian_share);
+    c.ppe.wall_tangent = t.choice("wall_tangent", d.ppe.wall_tangent);
     c.ppe.free_surface_criterion = t.choice("free_surface_criterion", d.ppe.free_surface_criterion);
     c.ppe.free_surface_threshold =
         t.in_range("free_surface_threshold", 0.5, 1.0, d.ppe.free_surface_threshold);
@@ -893,7 +894,8 @@ toml::table case_to_table(const CaseFile& c, bool resolved_paths) {
                        {"tolerance", c.ppe.tolerance},
                        {"max_iterations", c.ppe.max_iterations},
                        {"eta_over_h", c.ppe.eta_over_h},
-                       {"laplacian_share", c.ppe.laplacian_share}});
+                       {"laplacian_share", c.ppe.laplacian_share},
+                       {"wall_tangent", name_of(c.ppe.wall_tangent)}});
   t.insert("boundary", toml::table{{"dummy_layers", c.boundary.dummy_layers},
                                    {"spacing_ratio", c.boundary.spacing_ratio},
                                    {"wall_offset", c.boundary.wall_offset},

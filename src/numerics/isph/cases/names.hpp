@@ -77,6 +77,11 @@ struct NameTable<DummyPressure> {
       Named<DummyPressure>{"hydrostatic", DummyPressure::hydrostatic}};
 };
 template <>
+struct NameTable<WallTangent> {
+  static constexpr std::array entries{Named<WallTangent>{"wall", WallTangent::wall},
+                                      Named<WallTangent>{"fluid", WallTangent::fluid}};
+};
+template <>
 struct NameTable<Shifting> {
   static constexpr std::array entries{Named<Shifting>{"none", Shifting::none},
                                       Named<Shifting>{"lind2012", Shifting::lind2012}};

@@ -58,6 +58,9 @@ struct PpeAssemblyInput {
   // Eq. 19's share of the operator; below 1 the rest is the exact projection's rows
   // (ppe/exact_projection.hpp).
   double laplacian_share = 1.0;
+  // Per row particle, the wall rows' tangential load (ppe/wall_tangent.hpp) when
+  // ppe.wall_tangent = "fluid"; empty otherwise.
+  std::span<const Vec2> wall_tangent_load = {};
 };
 
 // One equation per fluid and wall particle that is not on the free surface:

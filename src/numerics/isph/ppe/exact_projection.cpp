@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "isph/ppe/wall_tangent.hpp"
+
 namespace isph {
 
 namespace {
@@ -34,6 +36,7 @@ void blend_exact_projection(const PpeAssemblyInput& in, PpeSystem& sys) {
   SparseMatrix& A = sys.matrix;
   const int n = static_cast<int>(A.rows());
   const bool hydrostatic = in.dummy_pressure == DummyPressure::hydrostatic;
+  const bool tangent = !in.wall_tangent_load.empty();
   std::vector<std::uint8_t> keep(static_cast<std::size_t>(n), 0);  // rows left as Eq. 19's
   for (int r : sys.floating_rows) keep[static_cast<std::size_t>(r)] = 1;
   for (int i = 0; i < n; ++i)
@@ -123,11 +126,18 @@ void blend_exact_projection(const PpeAssemblyInput& in, PpeSystem& sys) {
           }
           add_g(a, (1.0 - share) * wa);
         }
+        // A wall row under ppe.wall_tangent = "fluid" takes the fluid's mean tangential
+        // correction as its own (ppe/wall_tangent.hpp): w_c q_a more on each g_c.
+        const Vec2 q = tangent ? in.wall_tangent_load[a] : Vec2{};
         for (int k = pairs.begin(a); k < pairs.end(a); ++k) {
           const std::size_t c = static_cast<std::size_t>(pairs.neighbour(k));
           if (c == a || p.kind[c] != Kind::fluid || !p.active[c]) continue;
-          add_g(c, (-(1.0 - share) * p.mass[c] * pairs.factor(k) / ra) *
-                       separation(p.position[a], p.position[c]));
+          const Vec2 r = separation(p.position[a], p.position[c]);
+          add_g(c, (-(1.0 - share) * p.mass[c] * pairs.factor(k) / ra) * r);
+          if (q.x != 0.0 || q.y != 0.0)
+            add_g(c, ((1.0 - share) *
+                      wall_tangent_weight(p.mass[c], p.density[c], pairs.factor(k), r)) *
+                         q);
         }
         sys.rhs[i] = share * sys.rhs[i] + rhs;
       }

@@ -10,6 +10,7 @@
 
 #include "isph/hypre/solver_choice.hpp"
 #include "isph/neighbours/cell_grid.hpp"
+#include "isph/ppe/wall_tangent.hpp"
 #include "isph/solver/stabilisers.hpp"
 #include "isph/sph/operators.hpp"
 
@@ -249,6 +250,12 @@ void Simulation::pressure_source() {
   for (std::size_t a = p_.n_fluid; a < p_.size(); ++a) s.u_star[a] = p_.velocity[a];
   velocity_divergence(s.pairs, {p_.position, p_.mass, p_.density}, s.u_star,
                       std::span<double>(s.divergence.data(), p_.n_rows()));
+  if (case_.ppe.wall_tangent == WallTangent::fluid) {
+    s.wall_tangent_load.resize(p_.n_rows());
+    wall_tangent_loads(s.pairs, p_, s.wall_tangent_load);
+    add_wall_tangent_divergence(s.pairs, p_, s.wall_tangent_load, s.u_star,
+                                std::span<double>(s.divergence.data(), p_.n_rows()));
+  }
   const double theta = case_.ppe.density_weight();
   const double rho0 = case_.fluid.rest_density;
   for (std::size_t a = 0; a < p_.n_rows(); ++a)
@@ -259,7 +266,8 @@ void Simulation::assemble_pressure() {
   StageTimer timer(times_.assembly);
   const double eta = case_.ppe.eta_over_h * kernel_.smoothing_length();
   assemble_ppe({p_, state_.pairs, state_.source, case_.fluid.rest_density, eta * eta,
-                case_.boundary.dummy_pressure, case_.fluid.gravity, case_.ppe.laplacian_share},
+                case_.boundary.dummy_pressure, case_.fluid.gravity, case_.ppe.laplacian_share,
+                state_.wall_tangent_load},
                ppe_);
 }
 
