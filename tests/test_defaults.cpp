@@ -102,12 +102,18 @@ TEST_P(SchemaOnlyDamBreak, KeepsEveryParticle) {
 
 // Without the wall guard, Eq. 19's operator loses 1 (density), 1 (divergence) and 7 (mixed)
 // particles of this case through the walls by 1 s; with the exact projection blended in
-// (ppe.laplacian_share = 0.02, docs/numerics.md §5) the walls hold by themselves.
+// (ppe.laplacian_share = 0.02, docs/numerics.md §5) the walls hold by themselves, with the
+// wall rows' tangent as the wall's (as measured first) and as the fluid's (ppe.wall_tangent,
+// which also takes the spike off the first impact, §8).
 TEST_P(SchemaOnlyDamBreak, ExactProjectionKeepsEveryParticleWithoutTheGuard) {
   TempDir dir;
-  expect_every_particle_kept(isph::read_case(
-      schema_only_dam_break(dir), {"ppe.source_term=" + GetParam(),
-                                   "stabilisation.wall_guard=false", "ppe.laplacian_share=0.02"}));
+  for (const char* tangent : {"wall", "fluid"}) {
+    SCOPED_TRACE(std::string("ppe.wall_tangent = ") + tangent);
+    expect_every_particle_kept(
+        isph::read_case(schema_only_dam_break(dir),
+                        {"ppe.source_term=" + GetParam(), "stabilisation.wall_guard=false",
+                         "ppe.laplacian_share=0.02", std::string("ppe.wall_tangent=") + tangent}));
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(SourceTerms, SchemaOnlyDamBreak,
