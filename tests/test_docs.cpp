@@ -144,6 +144,7 @@ TEST(CaseFileDocs, EveryNamedChoiceListsTheCodesNames) {
   expect_names<isph::GradientCorrection>("ppe", "gradient_correction");
   expect_names<isph::PpeSolver>("ppe", "solver");
   expect_names<isph::Preconditioner>("ppe", "preconditioner");
+  expect_names<isph::WallTangent>("ppe", "wall_tangent");
   expect_names<isph::DummyPressure>("boundary", "dummy_pressure");
   expect_names<isph::Shifting>("stabilisation", "shifting");
   expect_names<isph::FluidSide>("wall", "fluid_side");
