@@ -1,5 +1,7 @@
 #include "isph/ppe/wall_tangent.hpp"
 
+#include <algorithm>
+
 namespace isph {
 
 void wall_tangent_loads(const KernelPairs& pairs, const Particles& p, std::span<Vec2> load) {
