@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "isph/cases/builder.hpp"
@@ -322,7 +323,7 @@ TEST(Ppe, RenumberedOnlyWhenRowsChangeParticles) {
 
 // ppe.wall_tangent = "fluid" (ppe/wall_tangent.hpp): fluid sliding along the bed at 1 m/s, on
 // particles moved off the lattice by up to 0.15 dx, makes a divergence at the bed's wall
-// particles from the tangential part of their neighbour sums alone (3.3 1/s at most here),
+// particles from the tangential part of their neighbour sums alone (2.8 1/s at most here),
 // which Eq. 18 with the wall's own velocity sees and the fluid's mean tangential velocity
 // removes (4e-14 1/s). Bed particles 3 dx and more from a side wall, so that the wall and
 // dummy rows around them are regular.
@@ -332,12 +333,9 @@ TEST(WallTangent, FluidSlidingAlongAWallMakesNoDivergenceThere) {
   isph::Particles& p = built.particles;
   const isph::Kernel kernel = c.kernel();
   const double dx = c.particles.spacing;
-  std::uint32_t state = 12345u;  // a fixed sequence: the test is the same on every run
-  auto jitter = [&] {
-    state = state * 1664525u + 1013904223u;
-    return (static_cast<double>(state >> 8) / 16777216.0 - 0.5) * 0.3 * dx;
-  };
-  for (std::size_t a = 0; a < p.n_fluid; ++a) p.position[a] += Vec2{jitter(), jitter()};
+  std::mt19937 rng(12345);  // a fixed sequence: the test is the same on every run
+  std::uniform_real_distribution<double> jitter(-0.15 * dx, 0.15 * dx);
+  for (std::size_t a = 0; a < p.n_fluid; ++a) p.position[a] += Vec2{jitter(rng), jitter(rng)};
   isph::NeighbourList nbr;
   nbr.build(p.position, p.active, p.n_rows(), kernel.support());
   isph::KernelPairs pairs;
