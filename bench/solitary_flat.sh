@@ -15,6 +15,7 @@ s=${SCALE:-1}
 spacings=("$@")
 ((${#spacings[@]})) || spacings=(0.025 0.0125)
 export OMP_NUM_THREADS=${OMP_NUM_THREADS:-1}
+mkdir -p "$out"
 L() { /usr/bin/python3 -c "print(repr($1 * $s))"; }
 c_unit=$("$repo/build/bench/solitary_celerity" 0.2)
 c=$(/usr/bin/python3 -c "print($c_unit * (9.81 * 0.4 * $s) ** 0.5)")
