@@ -4,10 +4,11 @@
 # spacing, and the crest height / H at each gauge and the speed / c (c of the fully nonlinear
 # solution) from bench/solitary_flat.py.
 #   bench/solitary_flat.sh [SPACING ...]       (default 0.025 0.0125)
-# SCALE=0.25 runs the case scaled by Froude similarity (lengths x SCALE, times x sqrt(SCALE),
-# spacings x SCALE: the same d/dx and the same flow, viscosity aside). Runs go to $OUT (default
-# results/solitary_flat); THEORIES="fully_nonlinear first_order" by default; SETS="key=value ..."
-# adds overrides to every run (and TAG=name to the run folders' names).
+# SCALE=0.25 runs the case scaled by Froude similarity (lengths x SCALE, times and the step
+# cap x sqrt(SCALE), spacings x SCALE: the same d/dx and the same flow, viscosity aside).
+# Runs go to $OUT (default results/solitary_flat); THEORIES="fully_nonlinear first_order" by
+# default; SETS="key=value ..." adds overrides to every run (and TAG=name to the run folders'
+# names).
 set -euo pipefail
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 out=${OUT:-$repo/results/solitary_flat}
@@ -24,7 +25,8 @@ if [[ $s != 1 ]]; then
   scale_args=(--set "initial.solitary_wave.height=$(L 0.08)" --set "initial.solitary_wave.depth=$(L 0.4)"
     --set "initial.solitary_wave.crest_x=$(L 3.0)" --set "fluid_block.0.max=[$(L 16.0), $(L 0.4)]"
     --set "wall.0.points=[[0.0, $(L 1.2)], [0.0, 0.0], [$(L 16.0), 0.0], [$(L 16.0), $(L 1.2)]]"
-    --set "time.end=$(/usr/bin/python3 -c "print(4.8 * $s ** 0.5)")")
+    --set "time.end=$(/usr/bin/python3 -c "print(4.8 * $s ** 0.5)")"
+    --set "time.dt_max=$(/usr/bin/python3 -c "print(2e-3 * $s ** 0.5)")")
   for i in 0 1 2 3 4; do scale_args+=(--set "wave_gauge.$i.x=$(L $((4 + 2 * i)).0)"); done
 fi
 for kv in ${SETS:-}; do scale_args+=(--set "$kv"); done

@@ -149,6 +149,7 @@ TEST(CaseFileDocs, EveryNamedChoiceListsTheCodesNames) {
   expect_names<isph::Shifting>("stabilisation", "shifting");
   expect_names<isph::FluidSide>("wall", "fluid_side");
   expect_names<isph::SolitaryTheory>("initial.solitary_wave", "theory");
+  expect_names<isph::SolitaryLayout>("initial.solitary_wave", "layout");
 }
 
 // The initial solitary wave's optional key with a fixed default (the others are required or

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <vector>
 
 #include "crest_track.hpp"
 #include "isph/boundary/walls.hpp"
@@ -223,7 +224,8 @@ Case flat_solitary(double d, double ratio, double dx, double length, double cres
   w.depth = d;
   w.crest_x = crest;
   w.still_water_level = d;
-  w.theory = SolitaryTheory::first_order;  // these tests measure the first-order start
+  w.theory = SolitaryTheory::first_order;  // these tests measure the paper's start:
+  w.layout = SolitaryLayout::lattice;      // its wave, on the still-water lattice
   c.solitary_wave = w;
   return c;
 }
@@ -276,6 +278,46 @@ TEST(PaperSolitaryWave, InitialStateMatchesTheFormula) {
   // A wave gauge at the crest reads the crest height within dx/2.
   const WaveGauge gauge({"crest", x0}, 0, b.segments, dx, c.smoothing_length());
   EXPECT_NEAR(gauge.evaluate(p), d + H, 0.5 * dx);
+}
+
+// The default layout, "lagrangian" (cases/solitary_wave.hpp): the still-water lattice moved
+// with the wave. Its particles carry the wave's volume (to within half a column, the rounding
+// of the columns added behind the wave), every column ends a half spacing below the surface
+// (a smooth surface, not whole rows), and each particle keeps an area of dx^2 within 1 %.
+TEST(SolitaryWaveLayout, LagrangianCarriesTheVolumeAndKeepsTheParticleArea) {
+  const double d = 0.1, dx = d / 16.0, length = 2.5;
+  Case c = flat_solitary(d, 0.2, dx, length, 1.0);
+  c.solitary_wave->theory = SolitaryTheory::fully_nonlinear;
+  c.solitary_wave->layout = SolitaryLayout::lagrangian;
+  const SolitaryWave wave(*c.solitary_wave, 9.81);
+  const BuiltCase b = build_case(c);
+  const Particles& p = b.particles;
+
+  double volume = 0.0;  // of the wave over the tank, trapezoidal on dx / 200
+  const int n = static_cast<int>(std::lround(length / dx * 200.0));
+  for (int i = 0; i < n; ++i)
+    volume += 0.5 * (length / n) *
+              (wave.elevation(i * length / n) + wave.elevation((i + 1) * length / n));
+  const double still = std::round(d / dx) * std::round(length / dx);
+  EXPECT_NEAR((static_cast<double>(p.n_fluid) - still) * dx * dx, volume, 0.5 * d * dx);
+
+  std::map<double, std::vector<double>> columns;  // a column's particles share one x
+  for (std::size_t a = 0; a < p.n_fluid; ++a) columns[p.position[a].x].push_back(p.position[a].y);
+  std::vector<double> xs;
+  for (auto& [x, ys] : columns) {
+    xs.push_back(x);
+    std::sort(ys.begin(), ys.end());
+    ASSERT_EQ(ys.size(), 16u) << "column at x = " << x;
+    const double lift = 1.0 + wave.elevation(x) / d;
+    EXPECT_NEAR(ys.back() + 0.5 * dx * lift, wave.surface(x), 1e-9) << "x = " << x;
+    EXPECT_NEAR(ys[1] - ys[0], dx * lift, 1e-9) << "x = " << x;
+  }
+  EXPECT_GE(xs.front(), 0.45 * dx);
+  EXPECT_LE(xs.back(), length - 0.45 * dx);
+  for (std::size_t i = 1; i + 1 < xs.size(); ++i) {
+    const double area = 0.5 * (xs[i + 1] - xs[i - 1]) * dx * (1.0 + wave.elevation(xs[i]) / d);
+    EXPECT_NEAR(area / (dx * dx), 1.0, 0.01) << "column at x = " << xs[i];
+  }
 }
 
 TEST(PaperCases, ShippedCasesReadAndBuild) {

@@ -1,7 +1,8 @@
 // The verification case cases/verification/solitary_flat.toml (a solitary wave of permanent
 // form, H/d = 0.2, over a flat bed, docs/verification.md "Solitary wave") at its coarser
-// resolution, d/dx = 16, scaled by Froude similarity to d = 0.1 m (lengths / 4, times / 2; the
-// Reynolds number c d / nu is 2e5, so viscosity does not enter) to run in about a minute.
+// resolution, d/dx = 16, scaled by Froude similarity to d = 0.1 m (lengths / 4, times and the
+// step cap / 2; the Reynolds number c d / nu is 2e5, so viscosity does not enter) to run in
+// about three minutes.
 // The crest is tracked as in PaperSolitaryWave.KeepsSpeedAndHeightOverTenDepths (tests/
 // crest_track.hpp) from 2.5 depths after the start, to let it settle, over 20 depths.
 #include <fmt/format.h>
@@ -33,7 +34,8 @@ Measured run(const std::string& theory) {
       read_case(kCase, {"particles.spacing=0.00625", "initial.solitary_wave.height=0.02",
                         "initial.solitary_wave.depth=0.1", "initial.solitary_wave.crest_x=0.75",
                         "initial.solitary_wave.theory=" + theory, "fluid_block.0.max=[4.0, 0.1]",
-                        "wall.0.points=[[0.0, 0.3], [0.0, 0.0], [4.0, 0.0], [4.0, 0.3]]"});
+                        "wall.0.points=[[0.0, 0.3], [0.0, 0.0], [4.0, 0.0], [4.0, 0.3]]",
+                        "time.dt_max=1e-3"});
   c.wave_gauges.clear();
   std::vector<double> xs;
   for (double x = 0.2; x <= x0 + settle + travel + 0.5 + 1e-9; x += 0.025) {
@@ -61,22 +63,20 @@ Measured run(const std::string& theory) {
   return m;
 }
 
-// The targets of a wave of permanent form, height within 3 % and speed within 1 % over 20
-// depths, are NOT met at this resolution (docs/verification.md "Solitary wave"). Two runs of
-// this test, from builds whose initial waves differ by round-off (1e-12), measured speed / c
-// 0.9667 and 0.9682, height / H 1.072 over the first tenth of the travel in both, and 1.123
-// and 1.173 over the last: the crest grows, and how much it has grown at the end depends on
-// the phase of its breathing. The test holds the scheme to those, with margins of 0.01 on
-// the speed, 0.03 on the first height and 0.06 on the last (the two runs' spread plus the
-// first height's margin), so that a change that moves the wave further off fails.
+// The targets of a wave of permanent form: the speed within 1 % and the height within 3 %
+// over 20 depths, asserted here. The case starts the exact wave on the Lagrangian layout with
+// the Wendland C2 kernel at h/dx = 2; this run measured speed / c 0.9940 and height / H 0.987
+// over the first tenth of the travel and 0.975 over the last. With the lattice layout the
+// first tenth read 1.072 H (the start's overshoot), and with the cubic spline at h/dx = 1.3 as
+// well the wave ran at 0.967 c and grew to 1.12-1.17 H (docs/verification.md "Solitary wave").
 TEST(SolitaryFlat, ExactStartHeightAndSpeedOverTwentyDepths) {
   const Measured m = run("fully_nonlinear");
   RecordProperty("speed_ratio", std::to_string(m.speed));
   RecordProperty("first_height_ratio", std::to_string(m.first_height));
   RecordProperty("last_height_ratio", std::to_string(m.last_height));
-  EXPECT_NEAR(m.speed, 0.9675, 0.01);
-  EXPECT_NEAR(m.first_height, 1.072, 0.03);
-  EXPECT_NEAR(m.last_height, 1.148, 0.06);
+  EXPECT_NEAR(m.speed, 1.0, 0.01);
+  EXPECT_NEAR(m.first_height, 1.0, 0.03);
+  EXPECT_NEAR(m.last_height, 1.0, 0.03);
 }
 
 }  // namespace

@@ -54,6 +54,13 @@ struct WaveGaugeSpec {
 //   stream-function method (cases/stream_function_wave.hpp), with its pressure.
 enum class SolitaryTheory { first_order, fully_nonlinear };
 
+// How an initial solitary wave's particles are placed (see cases/solitary_wave.hpp):
+// - lagrangian: the still-water lattice moved with the fluid, as if the wave had arrived over
+//   still water: columns pressed together under the wave and stretched up to its surface, so
+//   that the particles carry the wave's volume and keep their area dx^2;
+// - lattice: the still-water lattice cut at the surface, or extended up to it, in whole rows.
+enum class SolitaryLayout { lagrangian, lattice };
+
 // Initial solitary wave.
 struct SolitaryWaveSpec {
   double height = 0.0;             // H, m
@@ -61,6 +68,7 @@ struct SolitaryWaveSpec {
   double crest_x = 0.0;            // x0, m
   double still_water_level = 0.0;  // y of the still-water surface; defaults to depth (bed at y = 0)
   SolitaryTheory theory = SolitaryTheory::fully_nonlinear;
+  SolitaryLayout layout = SolitaryLayout::lagrangian;
 };
 
 // Initial Taylor-Green vortex on a square period of side L ([domain] periodic in x and y),

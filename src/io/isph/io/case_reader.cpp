@@ -661,6 +661,7 @@ CaseFile read_case_table(toml::table root, const std::string& path,
       w.crest_x = t.number("crest_x");
       w.still_water_level = t.number("still_water_level", w.depth);
       w.theory = t.choice("theory", w.theory);
+      w.layout = t.choice("layout", w.layout);
       if (w.theory == SolitaryTheory::fully_nonlinear && w.height > 0.6 * w.depth)
         fail(ctx, "initial.solitary_wave.height", t.node("height"),
              fmt::format("H/d = {:.3g} exceeds 0.6, the highest wave theory = \"fully_nonlinear\" "
@@ -951,7 +952,8 @@ toml::table case_to_table(const CaseFile& c, bool resolved_paths) {
                                                 {"depth", w.depth},
                                                 {"crest_x", w.crest_x},
                                                 {"still_water_level", w.still_water_level},
-                                                {"theory", name_of(w.theory)}});
+                                                {"theory", name_of(w.theory)},
+                                                {"layout", name_of(w.layout)}});
   }
   if (c.taylor_green) initial.insert("taylor_green", toml::table{{"speed", c.taylor_green->speed}});
   if (c.elliptic_drop) {

@@ -79,9 +79,14 @@ BuiltCase build_case(const Case& c) {
   std::optional<SolitaryWave> wave;
   if (c.solitary_wave) wave.emplace(*c.solitary_wave, norm(c.fluid.gravity));
   auto add_region = [&](const std::vector<Vec2>& region, const std::string& key) {
-    long kept = 0;
-    // [initial.solitary_wave]: the region is cut at, or extended up to, the wave surface.
-    const std::vector<Vec2> lattice = wave ? apply_solitary_wave(*wave, region, dx) : region;
+    // [initial.solitary_wave]: with layout = "lattice" the region is cut at, or extended up
+    // to, the wave surface before the wall filter; with "lagrangian" the filtered still-water
+    // lattice is moved with the wave after it (the moved points keep the lattice's clearance
+    // from the walls only approximately, and are not filtered again).
+    const bool lagrangian = wave && wave->layout() == SolitaryLayout::lagrangian;
+    const std::vector<Vec2> lattice =
+        wave && !lagrangian ? apply_solitary_wave(*wave, region, dx) : region;
+    std::vector<Vec2> kept;
     for (Vec2 p : lattice) {
       // [initial.elliptic_drop]: the region is cut to the disc.
       if (c.elliptic_drop &&
@@ -92,16 +97,16 @@ BuiltCase build_case(const Case& c) {
         throw GeometryError(key, fmt::format("{} reaches outside the domain box [domain] min, max "
                                              "(fluid particle at [{:.6g}, {:.6g}])",
                                              key, p.x, p.y));
-      if (inside_walls(out.segments, p, dx, lo, hi)) {
-        fluid.push_back(p);
-        ++kept;
-      } else {
+      if (inside_walls(out.segments, p, dx, lo, hi))
+        kept.push_back(p);
+      else
         ++out.fluid_dropped_near_walls;
-      }
     }
-    if (kept == 0)
+    if (kept.empty())
       throw GeometryError(key, fmt::format("{} holds no fluid particle inside the walls", key));
-    out.fluid_per_region.push_back(kept);
+    if (lagrangian) kept = apply_solitary_wave(*wave, kept, dx);
+    fluid.insert(fluid.end(), kept.begin(), kept.end());
+    out.fluid_per_region.push_back(static_cast<long>(kept.size()));
   };
   for (std::size_t i = 0; i < c.fluid_blocks.size(); ++i)
     add_region(block_lattice(c.fluid_blocks[i], dx), fmt::format("fluid_block[{}]", i));

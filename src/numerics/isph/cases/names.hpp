@@ -93,6 +93,12 @@ struct NameTable<SolitaryTheory> {
       Named<SolitaryTheory>{"first_order", SolitaryTheory::first_order}};
 };
 template <>
+struct NameTable<SolitaryLayout> {
+  static constexpr std::array entries{
+      Named<SolitaryLayout>{"lagrangian", SolitaryLayout::lagrangian},
+      Named<SolitaryLayout>{"lattice", SolitaryLayout::lattice}};
+};
+template <>
 struct NameTable<FluidSide> {
   static constexpr std::array entries{Named<FluidSide>{"left", FluidSide::left},
                                       Named<FluidSide>{"right", FluidSide::right}};

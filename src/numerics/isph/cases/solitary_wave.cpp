@@ -1,7 +1,12 @@
 #include "isph/cases/solitary_wave.hpp"
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <cmath>
 #include <map>
+
+#include "isph/core/errors.hpp"
 
 namespace isph {
 
@@ -49,25 +54,99 @@ double SolitaryWave::half_width(double fraction) const {
   return std::acosh(1.0 / std::sqrt(fraction)) / k_;
 }
 
-std::vector<Vec2> apply_solitary_wave(const SolitaryWave& wave, const std::vector<Vec2>& lattice,
-                                      double dx) {
+namespace {
+
+// The lattice columns of a region: x rounded to a thousandth of dx -> the column's points.
+std::map<long long, std::vector<Vec2>> lattice_columns(const std::vector<Vec2>& lattice,
+                                                       double dx) {
+  std::map<long long, std::vector<Vec2>> columns;
+  for (Vec2 p : lattice) columns[std::llround(p.x / (1e-3 * dx))].push_back(p);
+  return columns;
+}
+
+double column_top(const std::vector<Vec2>& column) {
+  double top = column.front().y;
+  for (Vec2 p : column) top = std::max(top, p.y);
+  return top;
+}
+
+std::vector<Vec2> cut_or_extend(const SolitaryWave& wave, const std::vector<Vec2>& lattice,
+                                double dx) {
   std::vector<Vec2> out;
   out.reserve(lattice.size());
-  // Top point of each lattice column (columns keyed by x rounded to a thousandth of dx).
-  std::map<long long, Vec2> top;
-  for (Vec2 p : lattice) {
-    const long long key = std::llround(p.x / (1e-3 * dx));
-    auto it = top.find(key);
-    if (it == top.end() || p.y > it->second.y) top[key] = p;
-  }
   for (Vec2 p : lattice)
     if (p.y < wave.surface(p.x)) out.push_back(p);
   const double swl = wave.still_water_level();
-  for (const auto& [key, p] : top) {
-    if (p.y < swl - 1.5 * dx) continue;
-    for (double y = p.y + dx; y < wave.surface(p.x); y += dx) out.push_back({p.x, y});
+  for (const auto& [key, column] : lattice_columns(lattice, dx)) {
+    const double top = column_top(column);
+    if (top < swl - 1.5 * dx) continue;
+    const double x = column.front().x;
+    for (double y = top + dx; y < wave.surface(x); y += dx) out.push_back({x, y});
   }
   return out;
+}
+
+std::vector<Vec2> lagrangian(const SolitaryWave& wave, const std::vector<Vec2>& lattice,
+                             double dx) {
+  const auto columns = lattice_columns(lattice, dx);
+  const double swl = wave.still_water_level(), d = wave.depth(), bed = wave.bed_level();
+  for (const auto& [key, column] : columns)
+    if (column_top(column) < swl - 1.5 * dx)
+      throw GeometryError("initial.solitary_wave.layout",
+                          fmt::format("layout = \"lagrangian\" needs every column of a fluid "
+                                      "region to reach the still-water level {} m; the column at "
+                                      "x = {:.6g} m ends at {:.6g} m (use layout = \"lattice\")",
+                                      swl, column.front().x, column_top(column)));
+  const double left = columns.begin()->second.front().x - 0.5 * dx;
+  const double right = columns.rbegin()->second.front().x + 0.5 * dx;
+  // V(x) from the left edge, trapezoidal on a grid of dx / 20 (eta is smooth on that scale).
+  const double step = dx / 20.0;
+  const auto n = static_cast<std::size_t>(std::ceil((right - left) / step));
+  std::vector<double> volume(n + 1, 0.0);
+  for (std::size_t i = 1; i <= n; ++i)
+    volume[i] =
+        volume[i - 1] +
+        0.5 * step * (wave.elevation(left + (i - 1) * step) + wave.elevation(left + i * step));
+  auto volume_at = [&](double x) {
+    const double s = std::clamp((x - left) / step, 0.0, static_cast<double>(n));
+    const auto i = std::min(static_cast<std::size_t>(s), n - 1);
+    return volume[i] + (s - i) * (volume[i + 1] - volume[i]);
+  };
+  const double total = volume[n];
+  const long extra = std::lround(total / (d * dx));
+  const double lambda = extra > 0 ? extra * d * dx / total : 0.0;
+  auto moved = [&](double xi) {  // Newton on X - lambda (V_R - V(X)) / d = xi, increasing in X
+    double x = xi;
+    for (int it = 0; it < 50; ++it) {
+      const double g = x - lambda * (total - volume_at(x)) / d - xi;
+      x -= g / (1.0 + lambda * wave.elevation(x) / d);
+      if (std::abs(g) < 1e-12 * dx) break;
+    }
+    return x;
+  };
+  std::vector<Vec2> out;
+  out.reserve(lattice.size() + static_cast<std::size_t>(extra) * columns.begin()->second.size());
+  auto place = [&](const std::vector<Vec2>& column, double xi) {
+    const double x = moved(xi);
+    const double lift = 1.0 + wave.elevation(x) / d;
+    for (Vec2 p : column) {
+      const Vec2 q{x, p.y > bed ? bed + (p.y - bed) * lift : p.y};
+      if (q.y < wave.surface(x)) out.push_back(q);  // a region filled above the still water
+    }
+  };
+  const auto& first = columns.begin()->second;
+  for (long k = extra; k >= 1; --k) place(first, first.front().x - k * dx);
+  for (const auto& [key, column] : columns) place(column, column.front().x);
+  return out;
+}
+
+}  // namespace
+
+std::vector<Vec2> apply_solitary_wave(const SolitaryWave& wave, const std::vector<Vec2>& lattice,
+                                      double dx) {
+  if (lattice.empty()) return {};
+  return wave.layout() == SolitaryLayout::lagrangian ? lagrangian(wave, lattice, dx)
+                                                     : cut_or_extend(wave, lattice, dx);
 }
 
 }  // namespace isph

@@ -36,6 +36,8 @@ class SolitaryWave {
   double wavenumber() const { return k_; }
   double celerity() const { return c_; }
   double still_water_level() const { return spec_.still_water_level; }
+  double depth() const { return spec_.depth; }
+  SolitaryLayout layout() const { return spec_.layout; }
   double bed_level() const { return spec_.still_water_level - spec_.depth; }
   // Elevation above still water, and the surface height y = swl + eta.
   double elevation(double x) const;
@@ -52,11 +54,26 @@ class SolitaryWave {
   std::shared_ptr<const StreamFunctionSolitaryWave> exact_;  // fully_nonlinear, units g = d = 1
 };
 
-// Applies the wave to the lattice points of one fluid region (the points a region fills,
-// before the wall filter): points whose centre lies above the wave surface are removed, and
-// every lattice column whose top point lies within 1.5 dx below the still-water level (the
-// region reaches the still-water surface there) is extended upward on the same lattice
-// while the point centres stay below the surface. Returns the new points.
+// Applies the wave to the lattice points of one fluid region, as the spec's layout says, and
+// returns the new points: for lagrangian the points the wall filter kept, for lattice the
+// points the region fills before that filter (build_case).
+//
+// lagrangian: the region's lattice is taken as the still-water positions xi of the fluid and
+// moved to where the wave has carried them, volume for volume. With V(x) the wave's volume
+// (integral of eta) from the region's left edge and V_R its total over the region, a column
+// at xi goes to the X that solves X - lambda (V_R - V(X)) / d = xi, so columns are pressed
+// together by d / (d + lambda eta) under the wave and those behind it move forward by up to
+// lambda V_R / d = K dx; K = round(V_R / (d dx)) copies of the leftmost column fill the gap
+// that opens behind them (lambda, within dx d / (2 V_R) of 1, makes the gap whole columns).
+// Every point is then lifted by (1 + eta(X) / d) above the bed y_b = swl - d, so a column's
+// top face reaches the surface. A particle's area becomes dx^2 (1 + eta/d) / (1 + lambda eta/d),
+// within 1 % of dx^2; the particles carry the wave's volume within K's rounding, and the
+// surface is smooth. Every column must reach the still-water surface (GeometryError if not).
+//
+// lattice: points whose centre lies above the wave surface are removed, and every lattice
+// column whose top point lies within 1.5 dx below the still-water level (the region reaches
+// the still-water surface there) is extended upward on the same lattice while the point
+// centres stay below the surface.
 std::vector<Vec2> apply_solitary_wave(const SolitaryWave& wave, const std::vector<Vec2>& lattice,
                                       double dx);
 
