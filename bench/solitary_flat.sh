@@ -23,8 +23,8 @@ c=$(/usr/bin/python3 -c "print($c_unit * (9.81 * 0.4 * $s) ** 0.5)")
 scale_args=()
 if [[ $s != 1 ]]; then
   scale_args=(--set "initial.solitary_wave.height=$(L 0.08)" --set "initial.solitary_wave.depth=$(L 0.4)"
-    --set "initial.solitary_wave.crest_x=$(L 3.0)" --set "fluid_block.0.max=[$(L 16.0), $(L 0.4)]"
-    --set "wall.0.points=[[0.0, $(L 1.2)], [0.0, 0.0], [$(L 16.0), 0.0], [$(L 16.0), $(L 1.2)]]"
+    --set "initial.solitary_wave.crest_x=$(L 3.0)" --set "fluid_block.0.max=[$(L 22.0), $(L 0.4)]"
+    --set "wall.0.points=[[0.0, $(L 1.2)], [0.0, 0.0], [$(L 22.0), 0.0], [$(L 22.0), $(L 1.2)]]"
     --set "time.end=$(/usr/bin/python3 -c "print(4.8 * $s ** 0.5)")"
     --set "time.dt_max=$(/usr/bin/python3 -c "print(2e-3 * $s ** 0.5)")")
   for i in 0 1 2 3 4; do scale_args+=(--set "wave_gauge.$i.x=$(L $((4 + 2 * i)).0)"); done

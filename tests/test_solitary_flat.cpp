@@ -33,8 +33,8 @@ Measured run(const std::string& theory) {
   Case c =
       read_case(kCase, {"particles.spacing=0.00625", "initial.solitary_wave.height=0.02",
                         "initial.solitary_wave.depth=0.1", "initial.solitary_wave.crest_x=0.75",
-                        "initial.solitary_wave.theory=" + theory, "fluid_block.0.max=[4.0, 0.1]",
-                        "wall.0.points=[[0.0, 0.3], [0.0, 0.0], [4.0, 0.0], [4.0, 0.3]]",
+                        "initial.solitary_wave.theory=" + theory, "fluid_block.0.max=[5.5, 0.1]",
+                        "wall.0.points=[[0.0, 0.3], [0.0, 0.0], [5.5, 0.0], [5.5, 0.3]]",
                         "time.dt_max=1e-3"});
   c.wave_gauges.clear();
   std::vector<double> xs;
@@ -65,8 +65,8 @@ Measured run(const std::string& theory) {
 
 // The targets of a wave of permanent form: the speed within 1 % and the height within 3 %
 // over 20 depths, asserted here. The case starts the exact wave on the Lagrangian layout with
-// the Wendland C2 kernel at h/dx = 2; this run measured speed / c 0.9940 and height / H 0.987
-// over the first tenth of the travel and 0.975 over the last. With the lattice layout the
+// the Wendland C2 kernel at h/dx = 2; this run measured speed / c 0.9942 and height / H 0.987
+// over the first tenth of the travel and 0.981 over the last. With the lattice layout the
 // first tenth read 1.072 H (the start's overshoot), and with the cubic spline at h/dx = 1.3 as
 // well the wave ran at 0.967 c and grew to 1.12-1.17 H (docs/verification.md "Solitary wave").
 TEST(SolitaryFlat, ExactStartHeightAndSpeedOverTwentyDepths) {
