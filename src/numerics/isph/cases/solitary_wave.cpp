@@ -70,16 +70,20 @@ double column_top(const std::vector<Vec2>& column) {
   return top;
 }
 
+// A column reaches the still-water surface when its top point lies within 1.5 dx below it.
+bool reaches_still_water(const SolitaryWave& wave, double top, double dx) {
+  return top >= wave.still_water_level() - 1.5 * dx;
+}
+
 std::vector<Vec2> cut_or_extend(const SolitaryWave& wave, const std::vector<Vec2>& lattice,
                                 double dx) {
   std::vector<Vec2> out;
   out.reserve(lattice.size());
   for (Vec2 p : lattice)
     if (p.y < wave.surface(p.x)) out.push_back(p);
-  const double swl = wave.still_water_level();
   for (const auto& [key, column] : lattice_columns(lattice, dx)) {
     const double top = column_top(column);
-    if (top < swl - 1.5 * dx) continue;
+    if (!reaches_still_water(wave, top, dx)) continue;
     const double x = column.front().x;
     for (double y = top + dx; y < wave.surface(x); y += dx) out.push_back({x, y});
   }
@@ -91,7 +95,7 @@ std::vector<Vec2> lagrangian(const SolitaryWave& wave, const std::vector<Vec2>& 
   const auto columns = lattice_columns(lattice, dx);
   const double swl = wave.still_water_level(), d = wave.depth(), bed = wave.bed_level();
   for (const auto& [key, column] : columns)
-    if (column_top(column) < swl - 1.5 * dx)
+    if (!reaches_still_water(wave, column_top(column), dx))
       throw GeometryError("initial.solitary_wave.layout",
                           fmt::format("layout = \"lagrangian\" needs every column of a fluid "
                                       "region to reach the still-water level {} m; the column at "
@@ -128,10 +132,10 @@ std::vector<Vec2> lagrangian(const SolitaryWave& wave, const std::vector<Vec2>& 
   out.reserve(lattice.size() + static_cast<std::size_t>(extra) * columns.begin()->second.size());
   auto place = [&](const std::vector<Vec2>& column, double xi) {
     const double x = moved(xi);
-    const double lift = 1.0 + wave.elevation(x) / d;
+    const double eta = wave.elevation(x), lift = 1.0 + eta / d, surface = swl + eta;
     for (Vec2 p : column) {
       const Vec2 q{x, p.y > bed ? bed + (p.y - bed) * lift : p.y};
-      if (q.y < wave.surface(x)) out.push_back(q);  // a region filled above the still water
+      if (q.y < surface) out.push_back(q);  // a region filled above the still water
     }
   };
   const auto& first = columns.begin()->second;
