@@ -169,12 +169,22 @@ TEST(CellGrid, CellsAndTheirNeighboursFollowTheCoordinates) {
   EXPECT_EQ(grid.cell_of(x[1]), 2 * 5 + 4);
   EXPECT_EQ(grid.cell_of(x[2]), 0 * 5 + 1);
   EXPECT_EQ(grid.cell_of(x[3]), 1 * 5 + 2);
-  std::vector<int> around;
-  grid.for_each_adjacent(0, [&](int c) { around.push_back(c); });
-  EXPECT_EQ(around, (std::vector<int>{0, 1, 5, 6}));
+  using Runs = std::vector<std::pair<int, int>>;
+  Runs around;
+  auto runs = [&](int c) {
+    grid.for_each_adjacent_run(c, [&](int a, int b) { around.push_back({a, b}); });
+  };
+  runs(0);
+  EXPECT_EQ(around, (Runs{{0, 1}, {5, 6}}));
   around.clear();
-  grid.for_each_adjacent(1 * 5 + 2, [&](int c) { around.push_back(c); });
-  EXPECT_EQ(around, (std::vector<int>{1, 2, 3, 6, 7, 8, 11, 12, 13}));
+  runs(1 * 5 + 2);
+  EXPECT_EQ(around, (Runs{{1, 3}, {6, 8}, {11, 13}}));
+  // Periodic in x (5 cells over the period): the cells round the period split a row's run.
+  const isph::CellGrid wrapped(x, active, 0.25,
+                               isph::Periodicity{true, false, {0.0, 0.0}, {1.25, 0.0}});
+  around.clear();
+  wrapped.for_each_adjacent_run(0, [&](int a, int b) { around.push_back({a, b}); });
+  EXPECT_EQ(around, (Runs{{0, 1}, {4, 4}, {5, 6}, {9, 9}}));
   // The memory order: row by row from the origin, cells of 1/inv_size.
   EXPECT_LT(isph::cell_order({0.9, 0.1}, {0.0, 0.0}, 4.0),
             isph::cell_order({0.1, 0.3}, {0.0, 0.0}, 4.0));

@@ -83,6 +83,30 @@ class Kernel {
     }
   }
 
+  // W(r) and F(r) for any 0 <= r < 2h, F(0) = 0, computed without jumps: the loops over
+  // neighbour candidates call it for every candidate and mask what lies beyond the support, so
+  // that no branch depends on the distance. The values are those of value_and_factor_of and
+  // value(0) bit for bit (each piece is the same expression, chosen after it is computed).
+  template <KernelKind K>
+  void value_and_factor_or_zero(double r, double& w, double& f) const {
+    const double q = r * inv_h_;
+    if constexpr (K == KernelKind::wendland_c2) {
+      const double t = 1.0 - 0.5 * q;
+      const double t3 = t * t * t;
+      w = sigma_ * t3 * t * (2.0 * q + 1.0);
+      f = -5.0 * sigma_ * inv_h_ * inv_h_ * t3;
+    } else {
+      const double w_in = sigma_ * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
+      const double f_in = sigma_ * inv_h_ * inv_h_ * (-3.0 + 2.25 * q);
+      const double t = 2.0 - q;
+      const double w_out = sigma_ * 0.25 * t * t * t;
+      const double f_out = -sigma_ * inv_h_ * 0.75 * t * t / r;
+      w = q < 1.0 ? w_in : w_out;
+      f = q < 1.0 ? f_in : f_out;
+    }
+    f = r > 0.0 ? f : 0.0;
+  }
+
   // grad_a W(r_a - r_b) given r_ab = r_a - r_b and r = |r_ab| (zero at r = 0).
   Vec2 gradient(Vec2 r_ab, double r) const {
     if (r <= 0.0) return {};

@@ -55,15 +55,21 @@ class CellGrid {
     const int cy = std::clamp(static_cast<int>((x.y - lo_.y) * inv_.y), 0, ny_ - 1);
     return cy * nx_ + cx;
   }
-  // Calls visit(cell) for the cell and each distinct cell around it (round the period where
-  // periodic), row by row.
+  // The cell and each distinct cell around it (round the period where periodic), row by row,
+  // as runs of consecutive cells: visit(first, last) for each, one run per row of cells unless
+  // a period splits it. The particles of a run lie end to end when sorted by cell.
   template <class Visit>
-  void for_each_adjacent(int cell, Visit&& visit) const {
+  void for_each_adjacent_run(int cell, Visit&& visit) const {
     int xs[3], ys[3];
     const int kx = adjacent(cell % nx_, nx_, per_.x, xs);
     const int ky = adjacent(cell / nx_, ny_, per_.y, ys);
     for (int iy = 0; iy < ky; ++iy)
-      for (int ix = 0; ix < kx; ++ix) visit(ys[iy] * nx_ + xs[ix]);
+      for (int ix = 0; ix < kx;) {
+        int end = ix + 1;
+        while (end < kx && xs[end] == xs[end - 1] + 1) ++end;
+        visit(ys[iy] * nx_ + xs[ix], ys[iy] * nx_ + xs[end - 1]);
+        ix = end;
+      }
   }
 
  private:

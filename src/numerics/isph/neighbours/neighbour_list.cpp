@@ -34,16 +34,25 @@ void NeighbourList::build(std::span<const Vec2> position, std::span<const std::u
       cell_particles_[cell_fill_[particle_cell_[i]]++] = static_cast<int>(i);
 
   const double r2max = radius * radius;
-  auto for_each_candidate = [&](std::size_t a, auto&& separation, auto&& visit) {
+  // Appends row a's neighbours to rows[len...] and returns the new length. Every candidate is
+  // written and the length moves on only past those within the radius, so that no jump
+  // depends on the distance; the cells of a run lie end to end in cell_particles_.
+  auto list_row = [&](std::size_t a, auto&& separation, std::vector<int>& rows, std::size_t len) {
     const int c = particle_cell_[a];
-    if (c < 0) return;
+    if (c < 0) return len;
     const Vec2 pa = position[a];
-    grid.for_each_adjacent(c, [&](int cell) {
-      for (int k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
+    grid.for_each_adjacent_run(c, [&](int first, int last) {
+      const int k0 = cell_start_[first], k1 = cell_start_[last + 1];
+      const std::size_t need = len + static_cast<std::size_t>(k1 - k0);
+      if (rows.size() < need) rows.resize(std::max(need, rows.size() + rows.size() / 2));
+      int* out = rows.data();
+      for (int k = k0; k < k1; ++k) {
         const int b = cell_particles_[k];
-        if (norm2(separation(pa, position[b])) < r2max) visit(b);
+        out[len] = b;
+        len += norm2(separation(pa, position[b])) < r2max ? 1 : 0;
       }
     });
+    return len;
   };
 
   // One pass: each thread lists the rows of its contiguous share into its own buffer, then
@@ -59,16 +68,17 @@ void NeighbourList::build(std::span<const Vec2> position, std::span<const std::u
     thread_rows_.resize(nt);
     // One thread lists straight into the result; more list into buffers of their own.
     std::vector<int>& rows = nt == 1 ? indices_ : thread_rows_[t];
-    const std::size_t last = rows.size();
-    rows.clear();
-    rows.reserve(last + last / 8);  // room for a little more than last time, not twice as much
+    // Room for a little more than last time, not twice as much.
+    rows.resize(std::max(rows.capacity(), rows.size() + rows.size() / 8));
     const std::size_t lo = n_rows * t / nt, hi = n_rows * (t + 1) / nt;
     auto list_rows = [&](auto&& separation) {
+      std::size_t len = 0;
       for (std::size_t a = lo; a < hi; ++a) {
-        const std::size_t start = rows.size();
-        for_each_candidate(a, separation, [&](int b) { rows.push_back(b); });
-        row_count_[a] = static_cast<int>(rows.size() - start);
+        const std::size_t start = len;
+        len = list_row(a, separation, rows, len);
+        row_count_[a] = static_cast<int>(len - start);
       }
+      rows.resize(len);
     };
     per.with_separation(list_rows);
 #pragma omp barrier

@@ -75,20 +75,18 @@ void KernelPairs::build(const NeighbourList& nbr, const Kernel& kernel,
         for (std::size_t a = lo; a < hi; ++a) {
           const Vec2 xa = x[a];
           double rho = 0.0;
+          // Every candidate is evaluated and written; k moves on only past those inside the
+          // support, so no jump depends on the distance (a quarter of the candidates lie
+          // beyond the support, in no pattern a branch predictor could learn).
           for (int b : nbr.of(a)) {
             const double r2 = norm2(separation(xa, x[b]));
-            if (!(r2 < s2)) continue;
+            const bool inside = r2 < s2;
+            double w_ab, f_ab;
+            w.value_and_factor_or_zero<K>(std::sqrt(r2), w_ab, f_ab);
             neighbour[k] = b;
-            if (r2 > 0.0) {
-              double w_ab, f_ab;
-              w.value_and_factor_of<K>(std::sqrt(r2), w_ab, f_ab);
-              factor[k] = f_ab;
-              if (with_rho) rho += m[b] * w_ab;
-            } else {
-              factor[k] = 0.0;
-              if (with_rho) rho += m[b] * w.value(0.0);
-            }
-            ++k;
+            factor[k] = f_ab;
+            if (with_rho) rho += m[b] * (inside ? w_ab : 0.0);
+            k += inside ? 1 : 0;
           }
           offsets_[a + 1] = static_cast<int>(k);  // within the block until appended
           if (with_rho) density[a] = rho;

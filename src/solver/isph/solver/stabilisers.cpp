@@ -7,9 +7,13 @@ namespace isph {
 void shift_particles(const NeighbourList& nbr, const Kernel& kernel, Particles& p,
                      double coefficient, double dt, double max_shift, std::span<Vec2> shift) {
   const double h = kernel.smoothing_length();
+  const double support = kernel.support();
   // Candidates clearly beyond the support are skipped before the square root; the margin
   // leaves the decision at the support's edge to the test on r below.
-  const double beyond2 = 1.0001 * kernel.support() * kernel.support();
+  const double beyond2 = 1.0001 * support * support;
+  // Each particle's volume m/rho once, instead of a division at every pair.
+  std::vector<double> volume(p.size());
+  for (std::size_t b = 0; b < p.size(); ++b) volume[b] = p.mass[b] / p.density[b];
   auto shifts = [&](auto&& separation) {
 #pragma omp parallel for schedule(static)
     for (std::size_t a = 0; a < p.n_fluid; ++a) {
@@ -21,8 +25,8 @@ void shift_particles(const NeighbourList& nbr, const Kernel& kernel, Particles& 
         const Vec2 r_ab = separation(p.position[a], p.position[b]);
         if (norm2(r_ab) > beyond2) continue;
         const double r = norm(r_ab);
-        if (r >= kernel.support()) continue;
-        grad_c += (p.mass[b] / p.density[b]) * kernel.gradient(r_ab, r);
+        if (r >= support) continue;
+        grad_c += volume[b] * kernel.gradient(r_ab, r);
         near_surface = near_surface || (p.free_surface[b] && p.kind[b] == Kind::fluid);
       }
       Vec2 dr = (-coefficient * h * norm(p.velocity[a]) * dt) * grad_c;
