@@ -25,6 +25,10 @@ find_path(HYPRE_INCLUDE_DIR HYPRE.h PATH_SUFFIXES hypre REQUIRED)
 find_library(HYPRE_LIBRARY HYPRE REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# No math function's errno is ever read, and no floating-point trap is ever enabled: saying so
+# lets the compiler vectorise loops with square roots and divisions (the kernel pairs). Neither
+# changes a computed value.
+add_compile_options(-fno-math-errno -fno-trapping-math)
 
 # The layers, lowest first (docs/code-layout.md). Each has its own include root, src/<layer>,
 # and links only the layers below it, so a header included against the order is not found.

@@ -107,6 +107,24 @@ class Kernel {
     f = r > 0.0 ? f : 0.0;
   }
 
+  // derivative(r) / r for any 0 <= r < 2h, 0 at r = 0, without jumps (as above): the factor of
+  // gradient(), bit for bit.
+  double derivative_over_r_or_zero(double r) const {
+    const double q = r / h_;
+    double d;
+    if (kind_ == KernelKind::wendland_c2) {
+      const double t = 1.0 - 0.5 * q;
+      d = -5.0 * sigma_ / h_ * q * t * t * t;
+    } else {
+      const double t = 2.0 - q;
+      const double d_in = sigma_ / h_ * (-3.0 * q + 2.25 * q * q);
+      const double d_out = -sigma_ / h_ * 0.75 * t * t;
+      d = q < 1.0 ? d_in : d_out;
+    }
+    const double f = d / r;
+    return r > 0.0 ? f : 0.0;
+  }
+
   // grad_a W(r_a - r_b) given r_ab = r_a - r_b and r = |r_ab| (zero at r = 0).
   Vec2 gradient(Vec2 r_ab, double r) const {
     if (r <= 0.0) return {};

@@ -74,19 +74,34 @@ void KernelPairs::build(const NeighbourList& nbr, const Kernel& kernel,
         std::size_t k = 0;
         for (std::size_t a = lo; a < hi; ++a) {
           const Vec2 xa = x[a];
-          double rho = 0.0;
-          // Every candidate is evaluated and written; k moves on only past those inside the
-          // support, so no jump depends on the distance (a quarter of the candidates lie
-          // beyond the support, in no pattern a branch predictor could learn).
-          for (int b : nbr.of(a)) {
-            const double r2 = norm2(separation(xa, x[b]));
-            const bool inside = r2 < s2;
+          const std::span<const int> candidates = nbr.of(a);
+          const std::size_t nc = candidates.size();
+          if (own.r2.size() < nc) {
+            own.r2.resize(nc);
+            own.w.resize(nc);
+            own.f.resize(nc);
+          }
+          double* const r2 = own.r2.data();
+          double* const wc = own.w.data();
+          double* const fc = own.f.data();
+          // Three passes over the row's candidates: the distances; the kernel of every
+          // candidate, beyond the support masked, in a loop without jumps that the compiler
+          // vectorises (the square root and the division are most of a pair's cost); then
+          // the pairs written, k moving on only past those inside the support.
+          for (std::size_t j = 0; j < nc; ++j) r2[j] = norm2(separation(xa, x[candidates[j]]));
+          for (std::size_t j = 0; j < nc; ++j) {
             double w_ab, f_ab;
-            w.value_and_factor_or_zero<K>(std::sqrt(r2), w_ab, f_ab);
+            w.value_and_factor_or_zero<K>(std::sqrt(r2[j]), w_ab, f_ab);
+            wc[j] = r2[j] < s2 ? w_ab : 0.0;
+            fc[j] = f_ab;
+          }
+          double rho = 0.0;
+          for (std::size_t j = 0; j < nc; ++j) {
+            const int b = candidates[j];
             neighbour[k] = b;
-            factor[k] = f_ab;
-            if (with_rho) rho += m[b] * (inside ? w_ab : 0.0);
-            k += inside ? 1 : 0;
+            factor[k] = fc[j];
+            if (with_rho) rho += m[b] * wc[j];
+            k += r2[j] < s2 ? 1 : 0;
           }
           offsets_[a + 1] = static_cast<int>(k);  // within the block until appended
           if (with_rho) density[a] = rho;

@@ -58,6 +58,7 @@ class KernelPairs {
   struct Block {  // one thread's pairs of a block of rows, before they are appended
     Array<int> neighbour;
     Array<double> factor;
+    Array<double> r2, w, f;  // one row's candidates: squared distance, W and F
   };
 
   Periodicity periodicity_;
