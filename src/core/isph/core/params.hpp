@@ -79,7 +79,7 @@ struct PpeParams {
   int auto_crossover = 1500;  // auto: unknowns from which hypre is used (measured)
   bool amg_reuse = true;      // hypre: keep the AMG setup while it works
   int solver_ranks = 1;       // hypre: MPI ranks of the solve (workers spawned)
-  double tolerance = 1e-6;    // relative residual (docs/performance.md, sixth round)
+  double tolerance = 1e-4;    // relative residual (docs/performance.md, tenth round)
   int max_iterations = 2000;
   double eta_over_h = 0.1;  // eta = 0.1 h in Eq. 19
   // Eq. 19's share of the PPE operator; the rest is the divergence of Eq. 17's correction (the
