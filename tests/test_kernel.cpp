@@ -91,16 +91,21 @@ TEST_P(EachKernel, CompactSupportOfTwoH) {
   EXPECT_NEAR(k.value(0.02 - 1e-12), k.value(0.02 + 1e-12), 1e-6);
 }
 
-// The fused evaluation used by the kernel pairs agrees with W and (dW/dr)/r on both branches.
+// The evaluations without jumps used by the kernel pairs and the shifting agree with W and
+// (dW/dr)/r on both pieces, and give F = 0 at r = 0.
 TEST_P(EachKernel, ValueAndFactorMatchValueAndDerivative) {
   const Kernel k = kernel(0.013);
-  for (double q : {0.01, 0.3, 0.999, 1.0, 1.2, 1.75, 1.999}) {
+  for (double q : {0.0, 0.01, 0.3, 0.999, 1.0, 1.2, 1.75, 1.999}) {
     const double r = q * k.smoothing_length();
     double w = 0.0, f = 0.0;
-    k.value_and_factor(r, w, f);
+    if (k.kind() == KernelKind::wendland_c2)
+      k.value_and_factor_or_zero<KernelKind::wendland_c2>(r, w, f);
+    else
+      k.value_and_factor_or_zero<KernelKind::cubic_spline>(r, w, f);
     EXPECT_NEAR(w, k.value(r), 1e-12 * k.value(0.0)) << "q = " << q;
-    EXPECT_NEAR(f, k.derivative(r) / r, 1e-10 * std::abs(k.derivative(r) / r) + 1e-12)
-        << "q = " << q;
+    const double exact = r > 0.0 ? k.derivative(r) / r : 0.0;
+    EXPECT_NEAR(f, exact, 1e-10 * std::abs(exact) + 1e-12) << "q = " << q;
+    EXPECT_EQ(k.derivative_over_r_or_zero(r), exact) << "q = " << q;  // gradient()'s factor
   }
 }
 

@@ -55,38 +55,10 @@ class Kernel {
     return 0.0;
   }
 
-  // W(r) and F(r) = (dW/dr)/r together, for 0 < r < 2h (one division for both).
-  void value_and_factor(double r, double& w, double& f) const {
-    if (kind_ == KernelKind::wendland_c2)
-      value_and_factor_of<KernelKind::wendland_c2>(r, w, f);
-    else
-      value_and_factor_of<KernelKind::cubic_spline>(r, w, f);
-  }
-
-  // The same for a kind known where it is called (a loop that tests the kind once); K must be
-  // kind().
-  template <KernelKind K>
-  void value_and_factor_of(double r, double& w, double& f) const {
-    const double q = r * inv_h_;
-    if constexpr (K == KernelKind::wendland_c2) {
-      const double t = 1.0 - 0.5 * q;
-      const double t3 = t * t * t;
-      w = sigma_ * t3 * t * (2.0 * q + 1.0);
-      f = -5.0 * sigma_ * inv_h_ * inv_h_ * t3;
-    } else if (q < 1.0) {
-      w = sigma_ * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
-      f = sigma_ * inv_h_ * inv_h_ * (-3.0 + 2.25 * q);
-    } else {
-      const double t = 2.0 - q;
-      w = sigma_ * 0.25 * t * t * t;
-      f = -sigma_ * inv_h_ * 0.75 * t * t / r;
-    }
-  }
-
-  // W(r) and F(r) for any 0 <= r < 2h, F(0) = 0, computed without jumps: the loops over
-  // neighbour candidates call it for every candidate and mask what lies beyond the support, so
-  // that no branch depends on the distance. The values are those of value_and_factor_of and
-  // value(0) bit for bit (each piece is the same expression, chosen after it is computed).
+  // W(r) and F(r) = (dW/dr)/r together for any 0 <= r < 2h, F(0) = 0, with one division, for
+  // a kind known where it is called (K must be kind()). No jump depends on r: each piece is
+  // computed and one chosen, so that a loop over neighbour candidates can call it for every
+  // candidate (masking those beyond the support) and be vectorised.
   template <KernelKind K>
   void value_and_factor_or_zero(double r, double& w, double& f) const {
     const double q = r * inv_h_;
