@@ -76,7 +76,9 @@ TEST(StudyResume, StoppedAndKilledStudyResumedGivesTheCsvOfAWholeStudy) {
   const unsigned seed = device();
   std::mt19937 random(seed);
   SCOPED_TRACE("seed " + std::to_string(seed));
-  std::uniform_int_distribution<long> at(60, total - 60);
+  // Each stop leaves a third of the run (about 0.2 s of stepping here) for the signal to reach
+  // the running variant: 60 steps, as before, took only 40 ms once the steps got faster.
+  std::uniform_int_distribution<long> at(60, total - total / 3);
 
   // One variant at a time: stopped by SIGTERM while the second runs, the first has completed
   // and the third has not started.
