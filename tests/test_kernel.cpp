@@ -107,6 +107,7 @@ TEST_P(EachKernel, ValueAndFactorMatchValueAndDerivative) {
     EXPECT_NEAR(f, exact, 1e-10 * std::abs(exact) + 1e-12) << "q = " << q;
     EXPECT_EQ(k.derivative_over_r_or_zero(r), exact) << "q = " << q;  // gradient()'s factor
   }
+  for (double q : {2.0, 2.3}) EXPECT_EQ(k.derivative_over_r_or_zero(q * k.smoothing_length()), 0.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Kernels, EachKernel,

@@ -39,20 +39,21 @@ class Kernel {
     return 0.0;
   }
 
-  // dW/dr.
+  // dW/dr, 0 beyond 2h. No jump depends on r (each piece is computed and one chosen), so that
+  // a loop over neighbour candidates that calls it can be vectorised (the shifting).
   double derivative(double r) const {
     const double q = r / h_;
+    double d;
     if (kind_ == KernelKind::wendland_c2) {
-      if (q >= 2.0) return 0.0;
       const double t = 1.0 - 0.5 * q;
-      return -5.0 * sigma_ / h_ * q * t * t * t;
-    }
-    if (q < 1.0) return sigma_ / h_ * (-3.0 * q + 2.25 * q * q);
-    if (q < 2.0) {
+      d = -5.0 * sigma_ / h_ * q * t * t * t;
+    } else {
       const double t = 2.0 - q;
-      return -sigma_ / h_ * 0.75 * t * t;
+      const double d_in = sigma_ / h_ * (-3.0 * q + 2.25 * q * q);
+      const double d_out = -sigma_ / h_ * 0.75 * t * t;
+      d = q < 1.0 ? d_in : d_out;
     }
-    return 0.0;
+    return q < 2.0 ? d : 0.0;
   }
 
   // W(r) and F(r) = (dW/dr)/r together for any 0 <= r < 2h, F(0) = 0, with one division, for
@@ -79,21 +80,9 @@ class Kernel {
     f = r > 0.0 ? f : 0.0;
   }
 
-  // derivative(r) / r for any 0 <= r < 2h, 0 at r = 0, without jumps (as above): the factor of
-  // gradient(), bit for bit.
+  // derivative(r) / r, 0 at r = 0 (the factor of gradient()), without jumps.
   double derivative_over_r_or_zero(double r) const {
-    const double q = r / h_;
-    double d;
-    if (kind_ == KernelKind::wendland_c2) {
-      const double t = 1.0 - 0.5 * q;
-      d = -5.0 * sigma_ / h_ * q * t * t * t;
-    } else {
-      const double t = 2.0 - q;
-      const double d_in = sigma_ / h_ * (-3.0 * q + 2.25 * q * q);
-      const double d_out = -sigma_ / h_ * 0.75 * t * t;
-      d = q < 1.0 ? d_in : d_out;
-    }
-    const double f = d / r;
+    const double f = derivative(r) / r;
     return r > 0.0 ? f : 0.0;
   }
 
