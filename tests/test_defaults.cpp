@@ -74,6 +74,41 @@ TEST(SchemePresets, ResolveAsDocumented) {
   EXPECT_THROW(isph::read_case(file, {"scheme=fast"}), isph::InputError);
 }
 
+// Under "isph" the mixed source's theta is the weight of a step at cfl 0.2 and scales with the
+// step, and the case gets cfl 0.4; the fixed weights keep 0.2 (docs/numerics.md §5).
+TEST(SchemePresets, MixedThetaScalesWithTheStep) {
+  TempDir dir;
+  const std::string file = schema_only_dam_break(dir);
+  const isph::Case d = isph::read_case(file, {});
+  EXPECT_EQ(d.ppe.source_term, isph::SourceTerm::mixed);
+  EXPECT_EQ(d.ppe.theta_reference_cfl, 0.2);
+  EXPECT_EQ(d.time.cfl, 0.4);
+  EXPECT_EQ(isph::read_case(file, {"ppe.source_term=density"}).time.cfl, 0.2);
+  EXPECT_EQ(isph::read_case(file, {"ppe.source_term=divergence"}).time.cfl, 0.2);
+  EXPECT_EQ(isph::read_case(file, {"ppe.theta_reference_cfl=0"}).time.cfl, 0.2);
+  EXPECT_EQ(isph::read_case(file, {"time.cfl=0.3"}).time.cfl, 0.3);
+  const isph::Case p = isph::read_case(file, {"scheme=paper"});
+  EXPECT_EQ(p.ppe.theta_reference_cfl, 0.0);
+  EXPECT_EQ(p.time.cfl, 0.2);
+
+  // No dt_max, so that once the column moves the CFL limit holds and a step at cfl 0.4 is
+  // twice the reference one: the weight doubles. At the reference CFL number it is theta.
+  isph::Simulation sim(isph::read_case(file, {"time.dt_max=1"}));
+  sim.begin_step(sim.time_step());
+  EXPECT_EQ(sim.step_state().density_weight, d.ppe.theta);  // at rest: the body-force limit
+  for (int n = 0; n < 40; ++n) sim.step();
+  const double dt = sim.time_step(), dt_ref = sim.step_at_cfl(0.2);
+  ASSERT_NEAR(dt / dt_ref, 2.0, 1e-12);
+  sim.begin_step(dt);
+  EXPECT_DOUBLE_EQ(sim.step_state().density_weight, 2.0 * d.ppe.theta);
+  EXPECT_GT(sim.mean_density_weight(), d.ppe.theta);  // run.json's figure follows the steps
+
+  isph::Simulation fixed(isph::read_case(file, {"time.dt_max=1", "time.cfl=0.2"}));
+  for (int n = 0; n < 40; ++n) fixed.step();
+  fixed.begin_step(fixed.time_step());
+  EXPECT_EQ(fixed.step_state().density_weight, d.ppe.theta);
+}
+
 // With the paper's scheme this case loses 9 of 800 particles through the walls by t = 0.56 s
 // (mixed); with the defaults every source term runs to 1 s (past the impact on the far wall at
 // about 0.5 s and the run-up) with no particle lost and none behind a wall line.

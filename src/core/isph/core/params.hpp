@@ -67,6 +67,11 @@ enum class GradientCorrection { none, kernel };
 struct PpeParams {
   SourceTerm source_term = SourceTerm::mixed;
   double theta = 0.03;  // weight of the density-invariant part (mixed only)
+  // Mixed only: when > 0, theta is the weight of a step as long as this CFL number gives, and
+  // a step of another length gets theta dt / dt_ref (at most 1), so that the density error is
+  // corrected at the same rate per second whatever the step (docs/numerics.md §5). 0: theta in
+  // every step (the paper).
+  double theta_reference_cfl = 0.0;
   SurfaceCriterion free_surface_criterion = SurfaceCriterion::automatic;
   double free_surface_threshold = 0.99;  // beta: rho* < beta rho0 is free surface
   // Lee et al. (2008): a position divergence (2 inside a 2D fluid) below this is free surface.
@@ -100,8 +105,12 @@ struct PpeParams {
                                    : SurfaceCriterion::position_divergence;
   }
 
+  bool scales_theta() const {
+    return source_term == SourceTerm::mixed && theta_reference_cfl > 0.0;
+  }
+
   // Weight of the density-invariant part of Eq. 14: 1 for density, 0 for divergence, theta
-  // for mixed.
+  // for mixed (at the reference step when it scales, the overload below).
   double density_weight() const {
     switch (source_term) {
       case SourceTerm::density:
@@ -112,6 +121,10 @@ struct PpeParams {
         break;
     }
     return theta;
+  }
+  // The weight of a step of dt where theta_reference_cfl would give dt_ref.
+  double density_weight(double dt, double dt_ref) const {
+    return scales_theta() ? std::min(1.0, theta * (dt / dt_ref)) : density_weight();
   }
 };
 

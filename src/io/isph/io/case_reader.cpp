@@ -457,6 +457,7 @@ CaseFile read_case_table(toml::table root, const std::string& path,
     c.particles.kernel = t.choice("kernel", d.particles.kernel);
     t.finish();
   }
+  bool cfl_set = false;
   {
     TableReader t = top.table("time");
     c.time.end = t.positive("end");
@@ -470,6 +471,7 @@ CaseFile read_case_table(toml::table root, const std::string& path,
            "must not be negative (0 writes checkpoints only by wall-clock time and on a stop)");
     c.time.dt = t.number("dt", d.time.dt);
     if (c.time.dt < 0.0) fail(ctx, "time.dt", t.node("dt"), "must not be negative (0 chooses dt)");
+    cfl_set = t.node("cfl") != nullptr;  // else it follows the source term (below)
     c.time.cfl = t.in_range("cfl", 1e-4, 1.0, d.time.cfl);
     c.time.viscous_number = t.positive("viscous_number", d.time.viscous_number);
     c.time.body_force_number = t.positive("body_force_number", d.time.body_force_number);
@@ -481,6 +483,8 @@ CaseFile read_case_table(toml::table root, const std::string& path,
     TableReader t = top.table("ppe");
     c.ppe.source_term = t.choice("source_term", d.ppe.source_term);
     c.ppe.theta = t.in_range("theta", 0.0, 1.0, d.ppe.theta);
+    c.ppe.theta_reference_cfl =
+        t.in_range("theta_reference_cfl", 0.0, 1.0, d.ppe.theta_reference_cfl);
     c.ppe.laplacian_share = t.in_range("laplacian_share", 0.0, 1.0, d.ppe.laplacian_share);
     c.ppe.wall_tangent = t.choice("wall_tangent", d.ppe.wall_tangent);
     c.ppe.free_surface_criterion = t.choice("free_surface_criterion", d.ppe.free_surface_criterion);
@@ -512,6 +516,7 @@ CaseFile read_case_table(toml::table root, const std::string& path,
     c.ppe.eta_over_h = t.in_range("eta_over_h", 1e-6, 1.0, d.ppe.eta_over_h);
     t.finish();
   }
+  if (!cfl_set) c.time.cfl = default_cfl(c.ppe);
   {
     TableReader t = top.table("boundary");
     c.boundary.spacing_ratio = t.in_range("spacing_ratio", 0.2, 2.0, d.boundary.spacing_ratio);
@@ -881,6 +886,7 @@ toml::table case_to_table(const CaseFile& c, bool resolved_paths) {
   t.insert("ppe",
            toml::table{{"source_term", to_string(c.ppe.source_term)},
                        {"theta", c.ppe.theta},
+                       {"theta_reference_cfl", c.ppe.theta_reference_cfl},
                        {"free_surface_criterion", to_string(c.ppe.free_surface_criterion)},
                        {"free_surface_threshold", c.ppe.free_surface_threshold},
                        {"free_surface_position_divergence", c.ppe.free_surface_position_divergence},

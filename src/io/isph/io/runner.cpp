@@ -65,7 +65,7 @@ std::string run_json(const CaseFile& c, const Simulation& sim, const char* statu
                                        {"escaped", static_cast<int64_t>(sim.diagnostics().escaped)},
                                        {"fluid_dropped_near_walls",
                                         static_cast<int64_t>(sim.fluid_dropped_near_walls())}});
-  root.insert("ppe_density_weight", c.ppe.density_weight());
+  root.insert("ppe_density_weight", sim.mean_density_weight());
   root.insert("steps", static_cast<int64_t>(s.steps));
   root.insert("simulated_time", s.simulated_time);
   root.insert("wall_clock_seconds", s.wall_seconds);

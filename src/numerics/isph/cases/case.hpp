@@ -39,13 +39,21 @@ struct Case {
   Kernel kernel() const { return Kernel(particles.kernel, smoothing_length()); }
 };
 
+// The CFL number a case gets when it sets none: the mixed source with a theta that scales with
+// the step keeps its accuracy up to 0.4, the fixed weights (density, divergence, a fixed theta)
+// lose theirs beyond 0.2 (docs/numerics.md §2, §5).
+inline double default_cfl(const PpeParams& ppe) {
+  return ppe.scales_theta() ? 0.4 : TimeParams{}.cfl;
+}
+
 // The defaults a case file gets under each scheme. The structs above hold the paper's method
 // (Gui, Dong & Shao 2014) with the free surface of docs/numerics.md §4; on top of it:
 // - "isph" (the default): the best configuration measured (docs/numerics.md §8): the wall guard,
-//   Lind et al. (2012) shifting, negative pressures clamped to zero, and the linear solver
-//   chosen by size (ppe.solver = "auto"). Without the guard the walls of this boundary
-//   treatment let particles through at a dam break's first impact and at the contact line of
-//   still water.
+//   Lind et al. (2012) shifting, negative pressures clamped to zero, the linear solver
+//   chosen by size (ppe.solver = "auto"), and for the mixed source a theta that scales with
+//   the step (theta_reference_cfl 0.2), with which the case reader's CFL number is 0.4. Without the
+//   guard the walls of this boundary treatment let particles through at a dam break's first impact
+//   and at the contact line of still water.
 // - "paper": the paper's scheme as published: no stabiliser, the density free-surface
 //   criterion and the plain pressure gradient of Eq. 17 on surface particles.
 inline Case scheme_defaults(Scheme scheme) {
@@ -57,6 +65,7 @@ inline Case scheme_defaults(Scheme scheme) {
     c.stabilisation.wall_guard = true;
     c.stabilisation.shifting = Shifting::lind2012;
     c.stabilisation.clamp_negative_pressure = true;
+    c.ppe.theta_reference_cfl = 0.2;
   } else {
     c.ppe.free_surface_criterion = SurfaceCriterion::density;
     c.ppe.free_surface_gradient = SurfaceGradient::symmetric;

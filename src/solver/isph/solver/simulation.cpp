@@ -117,15 +117,18 @@ Simulation::Simulation(const Case& c, BuiltCase built)
 }
 
 double Simulation::time_step() const {
+  return case_.time.dt > 0.0 ? case_.time.dt : step_at_cfl(case_.time.cfl);
+}
+
+double Simulation::step_at_cfl(double cfl) const {
   const TimeParams& t = case_.time;
-  if (t.dt > 0.0) return t.dt;
   const double h = kernel_.smoothing_length();
   double vmax = 0.0;
   for (std::size_t a = 0; a < p_.n_fluid; ++a)
     if (p_.active[a]) vmax = std::max(vmax, norm2(p_.velocity[a]));
   vmax = std::sqrt(vmax);
   double dt = t.dt_max;
-  if (vmax > 0.0) dt = std::min(dt, t.cfl * h / vmax);
+  if (vmax > 0.0) dt = std::min(dt, cfl * h / vmax);
   if (case_.fluid.viscosity > 0.0)
     dt = std::min(dt, t.viscous_number * h * h / case_.fluid.viscosity);
   const double g = norm(case_.fluid.gravity);
@@ -140,6 +143,14 @@ void Simulation::ensure_neighbours() {
 
 void Simulation::begin_step(double dt) {
   state_.dt = dt;
+  // theta scales with the step against the reference CFL number's step, at the velocities of
+  // the step's start as time_step()'s (a fixed time.dt is its own reference).
+  const PpeParams& ppe = case_.ppe;
+  state_.density_weight = ppe.scales_theta() && case_.time.dt <= 0.0
+                              ? ppe.density_weight(dt, step_at_cfl(ppe.theta_reference_cfl))
+                              : ppe.density_weight();
+  density_weight_sum_ += state_.density_weight;
+  ++density_weight_steps_;
   std::copy(p_.position.begin(), p_.position.end(), state_.r_old.begin());
   std::copy(p_.velocity.begin(), p_.velocity.end(), state_.u_old.begin());
   Particles::for_each_step_field([](auto, auto& saved, const auto& now) { saved = now; },
@@ -256,7 +267,7 @@ void Simulation::pressure_source() {
     add_wall_tangent_divergence(s.pairs, p_, s.wall_tangent_load, s.u_star,
                                 std::span<double>(s.divergence.data(), p_.n_rows()));
   }
-  const double theta = case_.ppe.density_weight();
+  const double theta = s.density_weight;
   const double rho0 = case_.fluid.rest_density;
   for (std::size_t a = 0; a < p_.n_rows(); ++a)
     s.source[a] = ppe_source(theta, rho0, p_.density[a], s.divergence[a], s.dt);

@@ -53,6 +53,7 @@ struct StageTimes {
 // What one step carries from stage to stage (Eqs. 3-8). Sized once for all particles.
 struct StepState {
   double dt = 0.0;
+  double density_weight = 0.0;          // theta of Eq. 14 in this step (§5)
   std::vector<Vec2> r_old, u_old;       // r_t and u_t, to restart Eq. 8 from and to restore
   std::vector<Vec2> u_star;             // u* (Eq. 4); zero on wall and dummy particles
   std::vector<Vec2> acceleration;       // the viscous term (Eq. 20), then (1/rho) grad p (Eq. 17)
@@ -100,6 +101,9 @@ class Simulation {
   // The stages of step(), public so that tests can run them one by one. begin_step() saves
   // the state a failed step restores (restore_step()); end_step() advances the clock.
   double time_step() const;
+  // The step the limits of §2 give with this CFL number (what time_step() uses unless time.dt
+  // fixes the step).
+  double step_at_cfl(double cfl) const;
   void begin_step(double dt);
   void predict();                             // Eqs. 3-5 at r_t
   void density_and_free_surface();            // Eq. 16 at r*, free surface (§4)
@@ -139,6 +143,12 @@ class Simulation {
   long neighbour_builds() const { return neighbours_.builds(); }
   const std::string& solver_name() const { return solver_name_; }
   long fluid_dropped_near_walls() const { return fluid_dropped_; }
+  // The density-invariant part's mean weight over this process's steps (the weight of a
+  // reference step before the first step).
+  double mean_density_weight() const {
+    return density_weight_steps_ > 0 ? density_weight_sum_ / density_weight_steps_
+                                     : case_.ppe.density_weight();
+  }
 
   std::vector<double> probe_pressures() const;
   std::vector<double> wall_forces() const;
@@ -165,6 +175,8 @@ class Simulation {
   std::vector<WeightedSet> forces_;
   std::vector<WaveGauge> wave_gauges_;
   long fluid_dropped_ = 0;
+  double density_weight_sum_ = 0.0;  // of the weights used, for mean_density_weight()
+  long density_weight_steps_ = 0;
   Vec2 domain_lo_, domain_hi_;
   StepState state_;
   StepDiagnostics diag_;
