@@ -75,14 +75,14 @@ TEST(SchemePresets, ResolveAsDocumented) {
 }
 
 // Under "isph" the mixed source's theta is the weight of a step at cfl 0.2 and scales with the
-// step, and the case gets cfl 0.4; the fixed weights keep 0.2 (docs/numerics.md §5).
+// step, and the case gets cfl 0.3; the fixed weights keep 0.2 (docs/numerics.md §5).
 TEST(SchemePresets, MixedThetaScalesWithTheStep) {
   TempDir dir;
   const std::string file = schema_only_dam_break(dir);
   const isph::Case d = isph::read_case(file, {});
   EXPECT_EQ(d.ppe.source_term, isph::SourceTerm::mixed);
   EXPECT_EQ(d.ppe.theta_reference_cfl, 0.2);
-  EXPECT_EQ(d.time.cfl, 0.4);
+  EXPECT_EQ(d.time.cfl, 0.3);
   EXPECT_EQ(isph::read_case(file, {"ppe.source_term=density"}).time.cfl, 0.2);
   EXPECT_EQ(isph::read_case(file, {"ppe.source_term=divergence"}).time.cfl, 0.2);
   EXPECT_EQ(isph::read_case(file, {"ppe.theta_reference_cfl=0"}).time.cfl, 0.2);
@@ -91,16 +91,16 @@ TEST(SchemePresets, MixedThetaScalesWithTheStep) {
   EXPECT_EQ(p.ppe.theta_reference_cfl, 0.0);
   EXPECT_EQ(p.time.cfl, 0.2);
 
-  // No dt_max, so that once the column moves the CFL limit holds and a step at cfl 0.4 is
-  // twice the reference one: the weight doubles. At the reference CFL number it is theta.
+  // No dt_max, so that once the column moves the CFL limit holds and a step at cfl 0.3 is 1.5
+  // times the reference one, and so is the weight. At the reference CFL number it is theta.
   isph::Simulation sim(isph::read_case(file, {"time.dt_max=1"}));
   sim.begin_step(sim.time_step());
   EXPECT_EQ(sim.step_state().density_weight, d.ppe.theta);  // at rest: the body-force limit
   for (int n = 0; n < 40; ++n) sim.step();
   const double dt = sim.time_step(), dt_ref = sim.step_at_cfl(0.2);
-  ASSERT_NEAR(dt / dt_ref, 2.0, 1e-12);
+  ASSERT_NEAR(dt / dt_ref, 1.5, 1e-12);
   sim.begin_step(dt);
-  EXPECT_DOUBLE_EQ(sim.step_state().density_weight, 2.0 * d.ppe.theta);
+  EXPECT_DOUBLE_EQ(sim.step_state().density_weight, 1.5 * d.ppe.theta);
   EXPECT_GT(sim.mean_density_weight(), d.ppe.theta);  // run.json's figure follows the steps
 
   isph::Simulation fixed(isph::read_case(file, {"time.dt_max=1", "time.cfl=0.2"}));

@@ -490,6 +490,9 @@ def variant_rows(variants, units, names):
         r = {"variant": v.name, "status": v.status,
              "wall": v.run.get("wall_clock_seconds", math.nan),
              "steps": v.run.get("steps", 0),
+             # the step each variant got: its CFL number and the mean density weight theta
+             "cfl": v.run.get("configuration", {}).get("time", {}).get("cfl", math.nan),
+             "theta": v.run.get("ppe_density_weight", math.nan),
              "t_end": v.run.get("simulated_time", math.nan)}
         if v.diag is not None and len(v.diag["time"]):
             d = v.diag
@@ -552,13 +555,15 @@ def series_names(config, variants):
 
 
 def summary_table(rows, names):
-    header = ["variant", "status", "t end (s)", "steps", "wall-clock (s)", "mean PPE it.",
+    header = ["variant", "status", "t end (s)", "steps", "cfl", "mean θ", "wall-clock (s)",
+              "mean PPE it.",
               "mean E_den", "max E_den", "mean E_div", "max E_div", "escaped"]
     for n in names:
         header += [f"peak {n}", f"t peak {n}"]
     table = []
     for r in rows:
-        row = [r["variant"], r["status"], fmt(r["t_end"]), r["steps"], fmt(r["wall"], 3),
+        row = [r["variant"], r["status"], fmt(r["t_end"]), r["steps"], fmt(r["cfl"], 3),
+               fmt(r["theta"], 3), fmt(r["wall"], 3),
                fmt(r["mean_iter"], 3), fmt(r["mean_e_den"]), fmt(r["max_e_den"]),
                fmt(r["mean_e_div"]), fmt(r["max_e_div"]), r["escaped"]]
         for _, p, tp in r["peaks"]:

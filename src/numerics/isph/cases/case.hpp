@@ -40,10 +40,10 @@ struct Case {
 };
 
 // The CFL number a case gets when it sets none: the mixed source with a theta that scales with
-// the step keeps its accuracy up to 0.4, the fixed weights (density, divergence, a fixed theta)
-// lose theirs beyond 0.2 (docs/numerics.md §2, §5).
+// the step keeps its accuracy up to 0.3 (its late probe pressures fall beyond), the fixed
+// weights (density, divergence, a fixed theta) lose theirs beyond 0.2 (docs/numerics.md §5).
 inline double default_cfl(const PpeParams& ppe) {
-  return ppe.scales_theta() ? 0.4 : TimeParams{}.cfl;
+  return ppe.scales_theta() ? 0.3 : TimeParams{}.cfl;
 }
 
 // The defaults a case file gets under each scheme. The structs above hold the paper's method
@@ -51,7 +51,7 @@ inline double default_cfl(const PpeParams& ppe) {
 // - "isph" (the default): the best configuration measured (docs/numerics.md §8): the wall guard,
 //   Lind et al. (2012) shifting, negative pressures clamped to zero, the linear solver
 //   chosen by size (ppe.solver = "auto"), and for the mixed source a theta that scales with
-//   the step (theta_reference_cfl 0.2), with which the case reader's CFL number is 0.4. Without the
+//   the step (theta_reference_cfl 0.2), with which the case reader's CFL number is 0.3. Without the
 //   guard the walls of this boundary treatment let particles through at a dam break's first impact
 //   and at the contact line of still water.
 // - "paper": the paper's scheme as published: no stabiliser, the density free-surface
