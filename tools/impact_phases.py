@@ -1,45 +1,66 @@
 #!/usr/bin/python3
-"""P1 of the Colagrossi case phase by phase: the mean over each quarter of t* = t (g/H)^0.5
-from 2.25 to 7, for Buchner's experiment (Trixi digitisation), the delta-SPH runs of Marrone
-et al. (2011) at H/dx = 40 and 320, and every run folder given.
+"""Where in time a run is off its reference: the mean of each curve over each twentieth of the
+span the case scores, beside every reference of the same probe.
 
-    /usr/bin/python3 tools/impact_phases.py RUN_DIR [RUN_DIR ...]
+    /usr/bin/python3 tools/impact_phases.py DIR [DIR ...]
 
-Each RUN_DIR is an `isph run` folder of cases/dambreak_colagrossi2003.toml (H = 1 m); its
-probes.csv is read as is (P1 in Pa, no filtering) and every curve is interpolated linearly on a
-grid of dt* = 0.005. tools/impact_score.py gives the RMS over the case's windows; this table
-shows where in time a run is off.
+Each DIR is an `isph run` or `isph study` folder of a case with [report] score_reference and
+score_windows (docs/case-file.md), e.g. cases/dambreak_colagrossi2003.toml, whose span t* 2-7
+gives quarters of t*. The references, the span, the grid (score_step) and the report units are
+those of the first DIR's case, read as tools/impact_score.py reads them; every curve is
+interpolated linearly on the grid, with no filtering. impact_score.py gives the RMS over the
+windows; this table shows where in time the difference lies.
 """
 import os
 import sys
 
 import numpy as np
 
-REF = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "shared",
-                   "reference", "buchner_2002_colagrossi_dambreak")
-G, H, RHO = 9.81, 1.0, 1000.0
+PHASES = 20  # of the scored span
 
 
-def main(runs):
-    b = np.loadtxt(os.path.join(REF, "buchner2002_P1_exp_trixi.csv"), delimiter=",", skiprows=1)
-    m = np.loadtxt(os.path.join(REF, "marrone2011_deltaSPH_P1_trixi.csv"), delimiter=",",
-                   skiprows=1)
-    curves = {"Buchner": (b[:, 0], b[:, 1]), "dSPH 40": (m[:, 0], m[:, 2]),
-              "dSPH 320": (m[:, 0], m[:, 3])}
-    for d in runs:
-        p = np.genfromtxt(os.path.join(d, "probes.csv"), delimiter=",", names=True)
-        curves[os.path.basename(os.path.normpath(d))] = (p["time"] * np.sqrt(G / H),
-                                                         p["P1"] / (RHO * G * H))
-    print("| t* | " + " | ".join(curves) + " |")
-    print("|---" * (len(curves) + 1) + "|")
-    edges = np.arange(2.25, 7.001, 0.25)
-    for a, c in zip(edges[:-1], edges[1:]):
-        grid = np.arange(a, c, 0.005)
-        cells = [f"{np.interp(grid, *curves[k]).mean():.3f}" for k in curves]
-        print(f"| {a:.2f}-{c:.2f} | " + " | ".join(cells) + " |")
+def phase_rows(curves, lo, hi, step):
+    """Rows [phase, mean of each curve], curves being [(name, (t, v))] in report units."""
+    width = (hi - lo) / PHASES
+    rows = []
+    for i in range(PHASES):
+        a = lo + i * width
+        grid = np.arange(a, a + width - 1e-9, step)
+        rows.append([f"{a:.3g}-{a + width:.3g}"] +
+                    [f"{np.interp(grid, t, v).mean():.3f}" for _, (t, v) in curves])
+    return rows
+
+
+def main():
+    if len(sys.argv) < 2:
+        sys.exit(__doc__)
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import study_report as sr  # the study's reader: variants, units, references
+
+    dirs = sys.argv[1:]
+    title, config, _, _ = sr.load_study(dirs[0])
+    report = config.get("report", {})
+    target, windows = report.get("score_reference", ""), report.get("score_windows", [])
+    if not target or not windows:
+        sys.exit(f"{title}: the case has no [report] score_reference and score_windows")
+    units = sr.Units(report)
+    lo, hi = min(w[0] for w in windows), max(w[1] for w in windows)
+    step = float(report.get("score_step", 0.005))
+    variants = [v for d in dirs for v in sr.load_study(d)[2]]
+    refs, _ = sr.load_references(config)
+    for probe, lst in refs.items():
+        if not any(r["name"] == target for r, _ in lst):
+            continue
+        curves = [(r["name"], d) for r, d in lst if not isinstance(d, str)]
+        for v in variants:
+            if probe in v.series:
+                kind, t, val = v.series[probe]
+                curves.append((os.path.basename(os.path.normpath(v.path)),
+                               (t * units.time, val * units.scale[kind])))
+        print(f"# {title}: {probe}, mean per phase ({units.time_label})")
+        print(sr.markdown_table(["phase"] + [n for n, _ in curves],
+                                phase_rows(curves, lo, hi, step)))
 
 
 if __name__ == "__main__":
-    if len(sys.argv) < 2:
-        sys.exit(__doc__)
-    main(sys.argv[1:])
+    main()

@@ -87,10 +87,7 @@ class Kernel {
   }
 
   // grad_a W(r_a - r_b) given r_ab = r_a - r_b and r = |r_ab| (zero at r = 0).
-  Vec2 gradient(Vec2 r_ab, double r) const {
-    if (r <= 0.0) return {};
-    return (derivative(r) / r) * r_ab;
-  }
+  Vec2 gradient(Vec2 r_ab, double r) const { return derivative_over_r_or_zero(r) * r_ab; }
 
  private:
   KernelKind kind_;
