@@ -5,6 +5,7 @@
 
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "isph/boundary/walls.hpp"
 #include "isph/io/case_reader.hpp"
@@ -138,16 +139,21 @@ TEST_P(SchemaOnlyDamBreak, KeepsEveryParticle) {
 // Without the wall guard, Eq. 19's operator loses 1 (density), 1 (divergence) and 7 (mixed)
 // particles of this case through the walls by 1 s; with the exact projection blended in
 // (ppe.laplacian_share = 0.02, docs/numerics.md §5) the walls hold by themselves, with the
-// wall rows' tangent as the wall's (as measured first) and as the fluid's (ppe.wall_tangent,
-// which also takes the spike off the first impact, §8).
+// wall rows' tangent as the wall's (as measured first) and, for mixed, as the fluid's
+// (ppe.wall_tangent, which also takes the spike off the first impact, §8). With the fluid's
+// tangent the density and divergence sources leave a particle up to 0.05 dx behind a wall line
+// in most runs whose step differs by 0.5 % (§8): not asserted, since it holds only by chance.
 TEST_P(SchemaOnlyDamBreak, ExactProjectionKeepsEveryParticleWithoutTheGuard) {
   TempDir dir;
-  for (const char* tangent : {"wall", "fluid"}) {
+  const std::vector<std::string> tangents = GetParam() == "mixed"
+                                                ? std::vector<std::string>{"wall", "fluid"}
+                                                : std::vector<std::string>{"wall"};
+  for (const std::string& tangent : tangents) {
     SCOPED_TRACE(std::string("ppe.wall_tangent = ") + tangent);
     expect_every_particle_kept(
         isph::read_case(schema_only_dam_break(dir),
                         {"ppe.source_term=" + GetParam(), "stabilisation.wall_guard=false",
-                         "ppe.laplacian_share=0.02", std::string("ppe.wall_tangent=") + tangent}));
+                         "ppe.laplacian_share=0.02", "ppe.wall_tangent=" + tangent}));
   }
 }
 

@@ -185,11 +185,29 @@ TEST(CellGrid, CellsAndTheirNeighboursFollowTheCoordinates) {
   around.clear();
   wrapped.for_each_adjacent_run(0, [&](int a, int b) { around.push_back({a, b}); });
   EXPECT_EQ(around, (Runs{{0, 1}, {4, 4}, {5, 6}, {9, 9}}));
-  // The memory order: row by row from the origin, cells of 1/inv_size.
-  EXPECT_LT(isph::cell_order({0.9, 0.1}, {0.0, 0.0}, 4.0),
-            isph::cell_order({0.1, 0.3}, {0.0, 0.0}, 4.0));
-  EXPECT_EQ(isph::cell_order({0.3, 0.3}, {0.0, 0.0}, 4.0),
-            isph::cell_order({0.4, 0.45}, {0.0, 0.0}, 4.0));
+}
+
+// Particles put in the order of the cells of the cache's grid (what Simulation does to the
+// fluid) get rows that list their neighbours in increasing index order, which the PPE rows
+// rely on to need almost no sorting. Scattered points, so the order is not the lattice's.
+TEST(NeighbourCache, ParticlesInTheOrderOfItsCellsGetRowsInIndexOrder) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Vec2> x(400);
+  for (Vec2& xi : x) xi = {u(rng), 0.5 * u(rng)};
+  const std::vector<std::uint8_t> active(x.size(), 1);
+  isph::NeighbourCache cache(0.08, 0.02);
+  const isph::CellGrid grid = cache.grid(x, active);
+  std::stable_sort(x.begin(), x.end(),
+                   [&](Vec2 a, Vec2 b) { return grid.cell_of(a) < grid.cell_of(b); });
+  ASSERT_TRUE(cache.ensure(x, active, x.size()));
+  long listed = 0;
+  for (std::size_t a = 0; a < x.size(); ++a) {
+    const std::span<const int> row = cache.list().of(a);
+    listed += static_cast<long>(row.size());
+    EXPECT_TRUE(std::is_sorted(row.begin(), row.end())) << "row " << a;
+  }
+  EXPECT_GT(listed, 10L * static_cast<long>(x.size()));  // rows long enough to be out of order
 }
 
 TEST(NeighbourCache, RebuildsOnlyWhenAParticleMovedMoreThanHalfTheSkin) {

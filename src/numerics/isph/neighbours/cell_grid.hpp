@@ -92,13 +92,4 @@ class CellGrid {
   int nx_ = 1, ny_ = 1;
 };
 
-// An order of the cells of side 1/inv_size from `origin` (row by row) for any point at or
-// beyond the origin, as one integer: the key the particles are sorted by in memory.
-inline long long cell_order(Vec2 x, Vec2 origin, double inv_size) {
-  const Vec2 r = x - origin;
-  const auto cx = static_cast<long long>(std::floor(r.x * inv_size));
-  const auto cy = static_cast<long long>(std::floor(r.y * inv_size));
-  return cy * (1LL << 31) + cx;
-}
-
 }  // namespace isph

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "isph/core/vec2.hpp"
+#include "isph/neighbours/cell_grid.hpp"
 #include "isph/neighbours/periodicity.hpp"
 
 namespace isph {
@@ -56,6 +57,11 @@ class NeighbourCache {
   bool ensure(std::span<const Vec2> position, std::span<const std::uint8_t> active,
               std::size_t n_rows);
   void invalidate() { valid_ = false; }
+  // The cells a build at these positions sorts the particles into. Fluid kept in the order of
+  // these cells gets rows whose fluid neighbours come in increasing index order.
+  CellGrid grid(std::span<const Vec2> position, std::span<const std::uint8_t> active) const {
+    return CellGrid(position, active, support_ + skin_, periodicity_);
+  }
   const NeighbourList& list() const { return list_; }
   long builds() const { return builds_; }
   // The positions the current list was built at (meaningful when valid()). A checkpoint keeps

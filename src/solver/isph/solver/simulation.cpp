@@ -466,14 +466,17 @@ void Simulation::end_step() {
   diag_.time += state_.dt;
 }
 
-// Orders the fluid particles by the cell (of size 2h) they lie in, row by row, ties by id, so
-// that the order depends only on the positions and neighbours sit close in memory.
+// Orders the fluid particles by the cell of the next neighbour build they lie in, row by row,
+// ties by id, so that the order depends only on the positions, neighbours sit close in memory
+// and each row's fluid neighbours come in increasing index order (the PPE rows then need
+// almost no sorting).
 void Simulation::sort_fluid_by_cell() {
   StageTimer timer(times_.neighbours);
-  const double inv = 1.0 / kernel_.support();
-  std::vector<std::pair<long long, int>> key(p_.n_fluid);
-  for (std::size_t a = 0; a < p_.n_fluid; ++a)
-    key[a] = {cell_order(p_.position[a], domain_lo_, inv), p_.id[a]};
+  const CellGrid grid = neighbours_.grid(p_.position, p_.active);
+  std::vector<std::pair<int, int>> key(p_.n_fluid);
+  for (std::size_t a = 0; a < p_.n_fluid; ++a)  // an escaped particle (maybe at NaN) goes last
+    key[a] = {p_.active[a] ? grid.cell_of(p_.position[a]) : std::numeric_limits<int>::max(),
+              p_.id[a]};
   std::vector<int> order(p_.n_fluid);
   for (std::size_t a = 0; a < p_.n_fluid; ++a) order[a] = static_cast<int>(a);
   std::sort(order.begin(), order.end(), [&](int i, int j) { return key[i] < key[j]; });
