@@ -99,7 +99,9 @@ print(json.dumps({
     "solver": run["linear_solver"], "rss_kb": rss_kb, "cpu_s": cpu_s, "elapsed_s": elapsed_s,
     "iters_mean": sum(iters) / max(1, len(iters)), "iters_max": max(iters, default=0),
     "unknowns_mean": sum(unknowns) / max(1, len(unknowns)),
-    "ppe_setup_s": setup, "ppe_solve_s": solve}))
+    "ppe_setup_s": setup, "ppe_solve_s": solve,
+    "escaped": int(rows[-1]["escaped"]) if rows else 0,
+    "max_speed": max((float(r["max_speed"]) for r in rows), default=0.0)}))
 EOF
       tail -1 "$results" | /usr/bin/python3 -c '
 import json, sys
@@ -121,6 +123,9 @@ ok = [r for r in runs if "stages" in r]
 for r in runs:
     if "stages" not in r or r["status"] != "completed":
         print(f"# N={r['size']} threads={r['threads']}: run failed (rc {r['rc']}): {r.get('error', r.get('status'))}")
+    elif r.get("escaped", 0) > 0:  # a flow that blew up costs what a healthy step does not
+        print(f"# N={r['size']} threads={r['threads']}: WARNING {r['escaped']} particles escaped, largest "
+              f"speed {r['max_speed']:.3g} m/s: not the cost of a healthy step")
 stage_names = ["neighbours", "density_and_free_surface", "assembly", "solve", "predict_and_correct", "diagnostics"]
 def step_seconds(r):
     return sum(r["stages"][s] for s in stage_names)

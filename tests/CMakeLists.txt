@@ -33,6 +33,7 @@ add_executable(isph_validation_tests
   test_paper_cases.cpp
   test_solitary_flat.cpp
   test_defaults.cpp
+  test_depth_limit.cpp
   test_resume.cpp
   test_verification.cpp
   test_study_resume.cpp

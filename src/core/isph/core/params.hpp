@@ -38,6 +38,7 @@ struct TimeParams {
   double cfl = 0.2;                 // dt <= cfl h / max|u|
   double viscous_number = 0.125;    // dt <= viscous_number h^2 / nu
   double body_force_number = 0.25;  // dt <= body_force_number sqrt(h / |g|)
+  double depth_number = 0.5;        // dt <= depth_number h / sqrt(|g| H), H the fluid's height
   double dt_max = 1e-3;             // s, cap
   double dt_min = 1e-7;             // s, below this the run is declared failed
 };

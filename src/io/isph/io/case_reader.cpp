@@ -475,6 +475,7 @@ CaseFile read_case_table(toml::table root, const std::string& path,
     c.time.cfl = t.in_range("cfl", 1e-4, 1.0, d.time.cfl);
     c.time.viscous_number = t.positive("viscous_number", d.time.viscous_number);
     c.time.body_force_number = t.positive("body_force_number", d.time.body_force_number);
+    c.time.depth_number = t.positive("depth_number", d.time.depth_number);
     c.time.dt_max = t.positive("dt_max", d.time.dt_max);
     c.time.dt_min = t.positive("dt_min", d.time.dt_min);
     t.finish();
@@ -881,6 +882,7 @@ toml::table case_to_table(const CaseFile& c, bool resolved_paths) {
                                {"cfl", c.time.cfl},
                                {"viscous_number", c.time.viscous_number},
                                {"body_force_number", c.time.body_force_number},
+                               {"depth_number", c.time.depth_number},
                                {"dt_max", c.time.dt_max},
                                {"dt_min", c.time.dt_min}});
   t.insert("ppe",

@@ -123,16 +123,28 @@ double Simulation::time_step() const {
 double Simulation::step_at_cfl(double cfl) const {
   const TimeParams& t = case_.time;
   const double h = kernel_.smoothing_length();
+  const double g = norm(case_.fluid.gravity);
+  const Vec2 up = g > 0.0 ? (-1.0 / g) * case_.fluid.gravity : Vec2{};
   double vmax = 0.0;
-  for (std::size_t a = 0; a < p_.n_fluid; ++a)
-    if (p_.active[a]) vmax = std::max(vmax, norm2(p_.velocity[a]));
+  double lowest = std::numeric_limits<double>::max(), highest = -lowest;  // heights along -g
+  for (std::size_t a = 0; a < p_.n_fluid; ++a) {
+    if (!p_.active[a]) continue;
+    vmax = std::max(vmax, norm2(p_.velocity[a]));
+    const double height = dot(p_.position[a], up);
+    lowest = std::min(lowest, height);
+    highest = std::max(highest, height);
+  }
   vmax = std::sqrt(vmax);
   double dt = t.dt_max;
   if (vmax > 0.0) dt = std::min(dt, cfl * h / vmax);
   if (case_.fluid.viscosity > 0.0)
     dt = std::min(dt, t.viscous_number * h * h / case_.fluid.viscosity);
-  const double g = norm(case_.fluid.gravity);
   if (g > 0.0) dt = std::min(dt, t.body_force_number * std::sqrt(h / g));
+  // The depth limit: a step of at most C_H h / sqrt(g H), H the fluid's height. Without it a
+  // fine spacing at the 1 ms cap blows up near the bed within a few steps, the fluid at rest
+  // (docs/numerics.md §2): the cap and the other limits do not shrink with h as this does.
+  if (g > 0.0 && highest > lowest)
+    dt = std::min(dt, t.depth_number * h / std::sqrt(g * (highest - lowest)));
   return dt;
 }
 
