@@ -96,7 +96,7 @@ TEST(SchemePresets, MixedThetaScalesWithTheStep) {
   // times the reference one, and so is the weight. At the reference CFL number it is theta.
   isph::Simulation sim(isph::read_case(file, {"time.dt_max=1"}));
   sim.begin_step(sim.time_step());
-  EXPECT_EQ(sim.step_state().density_weight, d.ppe.theta);  // at rest: the body-force limit
+  EXPECT_EQ(sim.step_state().density_weight, d.ppe.theta);  // at rest: the depth limit
   for (int n = 0; n < 40; ++n) sim.step();
   const double dt = sim.time_step(), dt_ref = sim.step_at_cfl(0.2);
   ASSERT_NEAR(dt / dt_ref, 1.5, 1e-12);
@@ -142,7 +142,7 @@ TEST_P(SchemaOnlyDamBreak, KeepsEveryParticle) {
 // wall rows' tangent as the wall's (as measured first) and, for mixed, as the fluid's
 // (ppe.wall_tangent, which also takes the spike off the first impact, §8). With the fluid's
 // tangent the density and divergence sources leave a particle up to 0.05 dx behind a wall line
-// in most runs whose step differs by 0.5 % (§8): not asserted, since it holds only by chance.
+// in most runs at cfl 0.198-0.202 (§8): not asserted, since it holds only by chance.
 TEST_P(SchemaOnlyDamBreak, ExactProjectionKeepsEveryParticleWithoutTheGuard) {
   TempDir dir;
   const std::vector<std::string> tangents = GetParam() == "mixed"

@@ -28,8 +28,8 @@ TEST(DepthLimit, HoldsTheStepOfAFineColumnAtRest) {
 }
 
 // The Lee column at 2.5e5 particles (dx = 1.13 mm): at the 1 ms cap the bed rows are thrown
-// through the floor by the sixth step (336 particles lost, 466 m/s); with the limit (0.53 ms a
-// step) the column collapses as it should. Twelve steps each, about 10 s in all.
+// through the floor at the fifth step (336 particles lost, 466 m/s at the sixth); with the limit
+// (0.26 ms a step) the column collapses as it should. Twelve steps each, about 10 s in all.
 TEST(DepthLimit, KeepsAFineDamBreakFromBlowingUp) {
   struct Outcome {
     double largest_speed = 0.0;
@@ -55,8 +55,8 @@ TEST(DepthLimit, KeepsAFineDamBreakFromBlowingUp) {
   EXPECT_GT(without.largest_speed, 10.0) << "the failure this limit prevents no longer shows";
   const Outcome with = run(std::to_string(isph::TimeParams{}.depth_number));
   EXPECT_EQ(with.escaped, 0);
-  // Free fall for the 6.3 ms gives 0.06 m/s; the toe of the column, pushed out by the
-  // pressure, reaches 0.25 m/s.
+  // Free fall for the 3.2 ms gives 0.03 m/s; the toe of the column, pushed out by the
+  // pressure, reaches 0.12 m/s.
   EXPECT_LT(with.largest_speed, 0.5);
 }
 
