@@ -94,4 +94,27 @@ TEST(SimulationStages, RestoreStepPutsBackTheStartOfTheStep) {
   }
 }
 
+// The fluid is kept in the order of the neighbour list's cells (docs/numerics.md §11), so after
+// the sort of the first step every row's fluid neighbours come in increasing index order (the
+// walls and dummies, numbered after the fluid, may come between them).
+TEST(SimulationStages, FluidRowsListTheirFluidNeighboursInIndexOrder) {
+  isph::Simulation sim(isph::read_case(
+      std::string(ISPH_SOURCE_DIR) + "/cases/dambreak_lee2011.toml", {"particles.spacing=0.02"}));
+  sim.step();
+  const isph::KernelPairs& pairs = sim.step_state().pairs;
+  const std::size_t n_fluid = sim.particles().n_fluid;
+  long checked = 0;
+  for (std::size_t a = 0; a < n_fluid; ++a) {
+    int last = -1;
+    for (int k = pairs.begin(a); k < pairs.end(a); ++k) {
+      const int b = pairs.neighbour(k);
+      if (static_cast<std::size_t>(b) >= n_fluid) continue;
+      ASSERT_GT(b, last) << "row " << a;
+      last = b;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 15L * static_cast<long>(n_fluid));
+}
+
 }  // namespace
