@@ -26,10 +26,11 @@ void KernelPairs::build(const NeighbourList& nbr, const Kernel& kernel,
   offsets_[0] = 0;
   // Room for a little more than last time, so that the arrays seldom grow (and copy) within
   // a build; the pairs of one build are written once, packed, whatever the number of threads.
-  const std::size_t room = n_pairs_ + n_pairs_ / 8;
-  if (neighbour_.capacity() < room) {
-    neighbour_.reserve(room);
-    factor_.reserve(room);
+  // Grown only when less than half that headroom is left: a build with a few pairs more than
+  // the last must not copy both arrays (at 1e6 particles that raised the peak memory by 0.5 GB).
+  if (neighbour_.capacity() < n_pairs_ + n_pairs_ / 16) {
+    neighbour_.reserve(n_pairs_ + n_pairs_ / 8);
+    factor_.reserve(n_pairs_ + n_pairs_ / 8);
   }
   std::size_t n_pairs = 0;
   const std::size_t n_blocks = (n + kBlockRows - 1) / kBlockRows;
