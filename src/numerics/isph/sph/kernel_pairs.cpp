@@ -28,9 +28,10 @@ void KernelPairs::build(const NeighbourList& nbr, const Kernel& kernel,
   // a build; the pairs of one build are written once, packed, whatever the number of threads.
   // Grown only when less than half that headroom is left: a build with a few pairs more than
   // the last must not copy both arrays (at 1e6 particles that raised the peak memory by 0.5 GB).
+  const std::size_t room = n_pairs_ + n_pairs_ / 8;
   if (neighbour_.capacity() < n_pairs_ + n_pairs_ / 16) {
-    neighbour_.reserve(n_pairs_ + n_pairs_ / 8);
-    factor_.reserve(n_pairs_ + n_pairs_ / 8);
+    neighbour_.reserve(room);
+    factor_.reserve(room);
   }
   std::size_t n_pairs = 0;
   const std::size_t n_blocks = (n + kBlockRows - 1) / kBlockRows;
