@@ -29,6 +29,25 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 # lets the compiler vectorise loops with square roots and divisions (the kernel pairs). Neither
 # changes a computed value.
 add_compile_options(-fno-math-errno -fno-trapping-math)
+# The instruction set: "auto" compiles for x86-64-v3 (AVX2, FMA) when the machine that builds
+# can run it, else for the compiler's default; any other value goes to -march= as it is, and
+# an empty one keeps the compiler's default (a binary for any x86-64). The kernel loops run
+# four lanes instead of two (docs/performance.md, fourteenth round). Results then differ from
+# the generic build's by rounding, not bit for bit.
+set(ISPH_ARCH "auto" CACHE STRING "-march= value; auto: x86-64-v3 where the build host runs it")
+if(ISPH_ARCH STREQUAL "auto")
+  include(CheckCXXSourceRuns)
+  set(CMAKE_REQUIRED_FLAGS "-march=x86-64-v3")
+  check_cxx_source_runs(
+    "int main() { __builtin_cpu_init(); return __builtin_cpu_supports(\"x86-64-v3\") ? 0 : 1; }"
+    ISPH_HOST_RUNS_X86_64_V3)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(ISPH_HOST_RUNS_X86_64_V3)
+    add_compile_options(-march=x86-64-v3)
+  endif()
+elseif(NOT ISPH_ARCH STREQUAL "")
+  add_compile_options(-march=${ISPH_ARCH})
+endif()
 
 # The layers, lowest first (docs/code-layout.md). Each has its own include root, src/<layer>,
 # and links only the layers below it, so a header included against the order is not found.

@@ -6,6 +6,7 @@
 #include <Eigen/SVD>
 #include <Eigen/SparseLU>
 #include <cmath>
+#include <limits>
 #include <regex>
 #include <sstream>
 #include <stdexcept>
@@ -150,8 +151,12 @@ TEST_F(AllSolvers, EachConvergesToTheTolerance) {
     EXPECT_TRUE(r.cold.converged);
     EXPECT_GT(r.cold.iterations, 0);
     EXPECT_LE(r.cold_residual, kTolerance);
-    // The reported residual is the true one (to rounding in the order of summation).
-    EXPECT_NEAR(r.cold.residual, r.cold_residual, 1e-3 * r.cold_residual + 1e-16);
+    // The reported residual is the true one (to rounding in the order of summation). At a
+    // residual of 1e-12 of ||b|| the difference b - Ax has cancelled all but a few digits: each
+    // evaluation of it carries an error of a few machine epsilons of ||b||, measured 7 (1.6e-15)
+    // for ILUT in the x86-64-v3 build, whose products fuse multiply and add.
+    EXPECT_NEAR(r.cold.residual, r.cold_residual,
+                1e-3 * r.cold_residual + 32 * std::numeric_limits<double>::epsilon());
     EXPECT_TRUE(r.x.allFinite());
   }
 }

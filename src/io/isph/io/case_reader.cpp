@@ -457,7 +457,7 @@ CaseFile read_case_table(toml::table root, const std::string& path,
     c.particles.kernel = t.choice("kernel", d.particles.kernel);
     t.finish();
   }
-  bool cfl_set = false;
+  bool cfl_set = false, tolerance_set = false;
   {
     TableReader t = top.table("time");
     c.time.end = t.positive("end");
@@ -511,6 +511,7 @@ CaseFile read_case_table(toml::table root, const std::string& path,
       fail(ctx, "ppe.solver_ranks", t.node("solver_ranks"),
            "more than one rank needs solver = \"hypre\" or \"auto\" (Eigen solves in this "
            "process, with OpenMP threads)");
+    tolerance_set = t.node("tolerance") != nullptr;  // else it follows the source term (below)
     c.ppe.tolerance = t.in_range("tolerance", 1e-14, 1e-1, d.ppe.tolerance);
     c.ppe.max_iterations =
         t.integer_in_range("max_iterations", 1, 1000000000L, d.ppe.max_iterations);
@@ -518,6 +519,7 @@ CaseFile read_case_table(toml::table root, const std::string& path,
     t.finish();
   }
   if (!cfl_set) c.time.cfl = default_cfl(c.ppe);
+  if (!tolerance_set) c.ppe.tolerance = default_tolerance(c.ppe);
   {
     TableReader t = top.table("boundary");
     c.boundary.spacing_ratio = t.in_range("spacing_ratio", 0.2, 2.0, d.boundary.spacing_ratio);

@@ -46,6 +46,14 @@ inline double default_cfl(const PpeParams& ppe) {
   return ppe.scales_theta() ? 0.3 : TimeParams{}.cfl;
 }
 
+// The PPE tolerance a case gets when it sets none: the mixed source with a theta that scales
+// with the step keeps its accuracy at 1e-3, the fixed weights are measured at 1e-4 (the
+// divergence source's early impact score moves out of its spread at 1e-3; docs/performance.md,
+// tenth and fourteenth rounds).
+inline double default_tolerance(const PpeParams& ppe) {
+  return ppe.scales_theta() ? 1e-3 : PpeParams{}.tolerance;
+}
+
 // The defaults a case file gets under each scheme. The structs above hold the paper's method
 // (Gui, Dong & Shao 2014) with the free surface of docs/numerics.md §4; on top of it:
 // - "isph" (the default): the best configuration measured (docs/numerics.md §8): the wall guard,
