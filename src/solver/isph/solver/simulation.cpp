@@ -352,12 +352,6 @@ void Simulation::correct() {
     correct_pressure_gradient(s.pairs, {p_.position, p_.mass, p_.density}, p_.pressure,
                               p_.free_surface, 0.5,
                               std::span<Vec2>(s.acceleration.data(), p_.n_fluid));
-  if (case_.stabilisation.shifting != Shifting::none) {
-    s.shift_gradient.resize(p_.n_fluid);
-    s.surface_zone.resize(p_.n_fluid);
-    concentration_gradient(s.pairs, {p_.position, p_.mass, p_.density}, p_, s.shift_gradient,
-                           s.surface_zone);
-  }
   s.pairs_current = false;  // the positions move to r_{t+1} below
   const double dt = s.dt;
 #pragma omp parallel for schedule(static)
@@ -371,10 +365,10 @@ void Simulation::correct() {
 void Simulation::stabilise() {
   const StabilisationParams& st = case_.stabilisation;
   if (st.shifting == Shifting::none) return;
+  ensure_neighbours();
   StageTimer timer(times_.correct);
-  shift_particles(p_, state_.shift_gradient, state_.surface_zone, st.shifting_coefficient,
-                  kernel_.smoothing_length(), state_.dt,
-                  st.shifting_max_fraction * case_.particles.spacing);
+  shift_particles(neighbours_.list(), kernel_, p_, st.shifting_coefficient, state_.dt,
+                  st.shifting_max_fraction * case_.particles.spacing, state_.acceleration);
 }
 
 // A fluid particle that crossed a periodic side re-enters through the other. A fluid particle

@@ -1,6 +1,5 @@
 #pragma once
 // The projection time step of Gui, Dong & Shao (2014), Eqs. 3-8, with the PPE of Eq. 14.
-#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -61,8 +60,6 @@ struct StepState {
   std::vector<double> divergence;       // position divergence (§4), then div u* (Eq. 18)
   std::vector<double> source;           // the PPE right-hand side (Eq. 14), per row particle
   std::vector<Vec2> wall_tangent_load;  // ppe.wall_tangent = "fluid" only (ppe/wall_tangent.hpp)
-  std::vector<Vec2> shift_gradient;     // grad C at r*, for shifting (stabilisers.hpp)
-  std::vector<std::uint8_t> surface_zone;
   // The kernel pairs at the positions they were built at: r* (density_and_free_surface) or
   // r_{t+1} (pairs_and_density_at_new_positions, which the next predict() uses).
   KernelPairs pairs;
@@ -114,7 +111,7 @@ class Simulation {
   void assemble_pressure();                   // Eq. 19
   void solve_pressure();                      // the PPE, warm-started from p_t
   void apply_pressure();                      // p to particles, clamp, dummies
-  void correct();                             // Eqs. 6-8 (and grad C at r* for shifting)
+  void correct();                             // Eqs. 6-8
   void stabilise();                           // optional shifting
   void enforce_walls();                       // periodic wrap, escaped particles, guard
   void pairs_and_density_at_new_positions();  // Eq. 16 at r_{t+1}, for diagnose and predict
