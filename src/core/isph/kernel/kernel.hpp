@@ -40,7 +40,7 @@ class Kernel {
   }
 
   // dW/dr, 0 beyond 2h. No jump depends on r (each piece is computed and one chosen), so that
-  // a loop over neighbour candidates that calls it can be vectorised (the shifting).
+  // a loop over neighbour candidates that calls it can be vectorised.
   double derivative(double r) const {
     const double q = r / h_;
     double d;
