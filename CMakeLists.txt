@@ -36,14 +36,20 @@ add_compile_options(-fno-math-errno -fno-trapping-math)
 # the generic build's by rounding, not bit for bit.
 set(ISPH_ARCH "auto" CACHE STRING "-march= value; auto: x86-64-v3 where the build host runs it")
 if(ISPH_ARCH STREQUAL "auto")
-  include(CheckCXXSourceRuns)
-  set(CMAKE_REQUIRED_FLAGS "-march=x86-64-v3")
-  check_cxx_source_runs(
-    "int main() { __builtin_cpu_init(); return __builtin_cpu_supports(\"x86-64-v3\") ? 0 : 1; }"
-    ISPH_HOST_RUNS_X86_64_V3)
-  unset(CMAKE_REQUIRED_FLAGS)
-  if(ISPH_HOST_RUNS_X86_64_V3)
-    add_compile_options(-march=x86-64-v3)
+  # Not when cross-compiling (the test would run on the wrong machine, or not at all), nor
+  # over a -march the caller gave in CMAKE_CXX_FLAGS.
+  if(NOT CMAKE_CROSSCOMPILING AND NOT CMAKE_CXX_FLAGS MATCHES "-march=")
+    include(CheckCXXSourceRuns)
+    include(CMakePushCheckState)
+    cmake_push_check_state()
+    set(CMAKE_REQUIRED_FLAGS "-march=x86-64-v3")
+    check_cxx_source_runs(
+      "int main() { __builtin_cpu_init(); return __builtin_cpu_supports(\"x86-64-v3\") ? 0 : 1; }"
+      ISPH_HOST_RUNS_X86_64_V3)
+    cmake_pop_check_state()
+    if(ISPH_HOST_RUNS_X86_64_V3)
+      add_compile_options(-march=x86-64-v3)
+    endif()
   endif()
 elseif(NOT ISPH_ARCH STREQUAL "")
   add_compile_options(-march=${ISPH_ARCH})

@@ -77,6 +77,22 @@ TEST(SchemePresets, ResolveAsDocumented) {
 
 // Under "isph" the mixed source's theta is the weight of a step at cfl 0.2 and scales with the
 // step, and the case gets cfl 0.3; the fixed weights keep 0.2 (docs/numerics.md §5).
+// The scaled mixed source gets tolerance 1e-3 when the case sets none; a fixed weight (density,
+// divergence, a fixed theta, a fixed step) keeps 1e-4 (docs/performance.md, fourteenth round).
+TEST(SchemePresets, ToleranceFollowsTheSourceTerm) {
+  TempDir dir;
+  const std::string file = schema_only_dam_break(dir);
+  EXPECT_EQ(isph::read_case(file, {}).ppe.tolerance, 1e-3);
+  EXPECT_EQ(isph::read_case(file, {"ppe.source_term=density"}).ppe.tolerance, 1e-4);
+  EXPECT_EQ(isph::read_case(file, {"ppe.source_term=divergence"}).ppe.tolerance, 1e-4);
+  EXPECT_EQ(isph::read_case(file, {"ppe.theta_reference_cfl=0"}).ppe.tolerance, 1e-4);
+  EXPECT_EQ(isph::read_case(file, {"time.dt=1e-4"}).ppe.tolerance, 1e-4);
+  EXPECT_EQ(isph::read_case(file, {"scheme=paper"}).ppe.tolerance, 1e-4);
+  EXPECT_EQ(isph::read_case(file, {"ppe.tolerance=1e-6"}).ppe.tolerance, 1e-6);
+  EXPECT_EQ(isph::read_case(file, {"ppe.source_term=density", "ppe.tolerance=1e-3"}).ppe.tolerance,
+            1e-3);
+}
+
 TEST(SchemePresets, MixedThetaScalesWithTheStep) {
   TempDir dir;
   const std::string file = schema_only_dam_break(dir);

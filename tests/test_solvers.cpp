@@ -152,9 +152,10 @@ TEST_F(AllSolvers, EachConvergesToTheTolerance) {
     EXPECT_GT(r.cold.iterations, 0);
     EXPECT_LE(r.cold_residual, kTolerance);
     // The reported residual is the true one (to rounding in the order of summation). At a
-    // residual of 1e-12 of ||b|| the difference b - Ax has cancelled all but a few digits: each
-    // evaluation of it carries an error of a few machine epsilons of ||b||, measured 7 (1.6e-15)
-    // for ILUT in the x86-64-v3 build, whose products fuse multiply and add.
+    // residual of 1e-12 of ||b|| the difference b - Ax has cancelled all but a few digits: its
+    // rounding is of order epsilon ||A|| ||x|| / ||b||, so two evaluations summed in different
+    // orders (the solver's and this test's; fused multiply-add in the x86-64-v3 build changes
+    // it further) differ by some epsilons: 7 (1.6e-15) measured for ILUT on this system.
     EXPECT_NEAR(r.cold.residual, r.cold_residual,
                 1e-3 * r.cold_residual + 32 * std::numeric_limits<double>::epsilon());
     EXPECT_TRUE(r.x.allFinite());

@@ -519,7 +519,7 @@ CaseFile read_case_table(toml::table root, const std::string& path,
     t.finish();
   }
   if (!cfl_set) c.time.cfl = default_cfl(c.ppe);
-  if (!tolerance_set) c.ppe.tolerance = default_tolerance(c.ppe);
+  if (!tolerance_set) c.ppe.tolerance = default_tolerance(c.ppe, c.time);
   {
     TableReader t = top.table("boundary");
     c.boundary.spacing_ratio = t.in_range("spacing_ratio", 0.2, 2.0, d.boundary.spacing_ratio);

@@ -47,11 +47,11 @@ inline double default_cfl(const PpeParams& ppe) {
 }
 
 // The PPE tolerance a case gets when it sets none: the mixed source with a theta that scales
-// with the step keeps its accuracy at 1e-3, the fixed weights are measured at 1e-4 (the
-// divergence source's early impact score moves out of its spread at 1e-3; docs/performance.md,
-// tenth and fourteenth rounds).
-inline double default_tolerance(const PpeParams& ppe) {
-  return ppe.scales_theta() ? 1e-3 : PpeParams{}.tolerance;
+// with the step (a step the CFL limit chooses, not a fixed time.dt) keeps its accuracy at 1e-3;
+// the fixed weights are measured at 1e-4 (the divergence source's early impact score moves out
+// of its spread at 1e-3; docs/performance.md, tenth and fourteenth rounds).
+inline double default_tolerance(const PpeParams& ppe, const TimeParams& time) {
+  return ppe.scales_theta() && time.dt <= 0.0 ? 1e-3 : PpeParams{}.tolerance;
 }
 
 // The defaults a case file gets under each scheme. The structs above hold the paper's method
