@@ -75,8 +75,6 @@ TEST(SchemePresets, ResolveAsDocumented) {
   EXPECT_THROW(isph::read_case(file, {"scheme=fast"}), isph::InputError);
 }
 
-// Under "isph" the mixed source's theta is the weight of a step at cfl 0.2 and scales with the
-// step, and the case gets cfl 0.3; the fixed weights keep 0.2 (docs/numerics.md §5).
 // The scaled mixed source gets tolerance 1e-3 when the case sets none; a fixed weight (density,
 // divergence, a fixed theta, a fixed step) keeps 1e-4 (docs/performance.md, fourteenth round).
 TEST(SchemePresets, ToleranceFollowsTheSourceTerm) {
@@ -93,6 +91,8 @@ TEST(SchemePresets, ToleranceFollowsTheSourceTerm) {
             1e-3);
 }
 
+// Under "isph" the mixed source's theta is the weight of a step at cfl 0.2 and scales with the
+// step, and the case gets cfl 0.3; the fixed weights keep 0.2 (docs/numerics.md §5).
 TEST(SchemePresets, MixedThetaScalesWithTheStep) {
   TempDir dir;
   const std::string file = schema_only_dam_break(dir);

@@ -1,5 +1,6 @@
 #pragma once
 #include <numbers>
+#include <type_traits>
 
 #include "isph/core/params.hpp"
 #include "isph/core/vec2.hpp"
@@ -54,6 +55,16 @@ class Kernel {
       d = q < 1.0 ? d_in : d_out;
     }
     return q < 2.0 ? d : 0.0;
+  }
+
+  // Calls f(std::integral_constant<KernelKind, K>{}) with K = kind(), so that a loop written
+  // once for every kind tests the kind once, outside it (with value_and_factor_or_zero<K>).
+  template <class F>
+  void with_kind(F&& f) const {
+    if (kind_ == KernelKind::wendland_c2)
+      f(std::integral_constant<KernelKind, KernelKind::wendland_c2>{});
+    else
+      f(std::integral_constant<KernelKind, KernelKind::cubic_spline>{});
   }
 
   // W(r) and F(r) = (dW/dr)/r together for any 0 <= r < 2h, F(0) = 0, with one division, for

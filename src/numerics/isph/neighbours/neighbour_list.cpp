@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "isph/core/headroom.hpp"
 #include "isph/neighbours/cell_grid.hpp"
 
 namespace isph {
@@ -68,12 +69,11 @@ void NeighbourList::build(std::span<const Vec2> position, std::span<const std::u
     thread_rows_.resize(nt);
     // One thread lists straight into the result; more list into buffers of their own.
     std::vector<int>& rows = nt == 1 ? indices_ : thread_rows_[t];
-    // Room for a little more than last time, not twice as much, all of it in use while the
-    // rows are listed (cut to their length after); renewed only when less than half of that
-    // headroom is left, as KernelPairs::build does, not whenever a row gained an entry.
+    // Room for a little more than last time (core/headroom.hpp), all of it in use while the
+    // rows are listed (cut to their length after).
     const std::size_t last = rows.size();
     rows.clear();
-    if (rows.capacity() < last + last / 16) rows.reserve(last + last / 8);
+    if (headroom_short(rows.capacity(), last)) rows.reserve(headroom_for(last));
     rows.resize(rows.capacity());
     const std::size_t lo = n_rows * t / nt, hi = n_rows * (t + 1) / nt;
     auto list_rows = [&](auto&& separation) {

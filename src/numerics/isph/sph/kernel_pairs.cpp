@@ -6,6 +6,8 @@
 #include <cmath>
 #include <type_traits>
 
+#include "isph/core/headroom.hpp"
+
 namespace isph {
 
 namespace {
@@ -24,14 +26,12 @@ void KernelPairs::build(const NeighbourList& nbr, const Kernel& kernel,
   const std::vector<int>& cap = nbr.offsets();
   offsets_.resize(n + 1);
   offsets_[0] = 0;
-  // Room for a little more than last time, so that the arrays seldom grow (and copy) within
-  // a build; the pairs of one build are written once, packed, whatever the number of threads.
-  // Grown only when less than half that headroom is left: a build with a few pairs more than
-  // the last must not copy both arrays (at 1e6 particles that raised the peak memory by 0.5 GB).
-  const std::size_t room = n_pairs_ + n_pairs_ / 8;
-  if (neighbour_.capacity() < n_pairs_ + n_pairs_ / 16) {
-    neighbour_.reserve(room);
-    factor_.reserve(room);
+  // Room for a little more than last time (core/headroom.hpp), so that the arrays seldom grow
+  // (and copy) within a build; the pairs of one build are written once, packed, whatever the
+  // number of threads.
+  if (headroom_short(neighbour_.capacity(), n_pairs_)) {
+    neighbour_.reserve(headroom_for(n_pairs_));
+    factor_.reserve(headroom_for(n_pairs_));
   }
   std::size_t n_pairs = 0;
   const std::size_t n_blocks = (n + kBlockRows - 1) / kBlockRows;
@@ -124,13 +124,8 @@ void KernelPairs::build(const NeighbourList& nbr, const Kernel& kernel,
       }
     }
   };
-  auto with_kernel = [&](auto&& separation) {
-    if (kernel.kind() == KernelKind::wendland_c2)
-      rows(separation, std::integral_constant<KernelKind, KernelKind::wendland_c2>{});
-    else
-      rows(separation, std::integral_constant<KernelKind, KernelKind::cubic_spline>{});
-  };
-  periodicity_.with_separation(with_kernel);
+  periodicity_.with_separation(
+      [&](auto&& separation) { kernel.with_kind([&](auto kind) { rows(separation, kind); }); });
   n_pairs_ = n_pairs;
   neighbour_.resize(n_pairs);
   factor_.resize(n_pairs);

@@ -58,13 +58,8 @@ void shift_particles(const NeighbourList& nbr, const Kernel& kernel, Particles& 
       }
     }
   };
-  auto with_kernel = [&](auto&& separation) {
-    if (kernel.kind() == KernelKind::wendland_c2)
-      shifts(separation, std::integral_constant<KernelKind, KernelKind::wendland_c2>{});
-    else
-      shifts(separation, std::integral_constant<KernelKind, KernelKind::cubic_spline>{});
-  };
-  nbr.periodicity().with_separation(with_kernel);
+  nbr.periodicity().with_separation(
+      [&](auto&& separation) { kernel.with_kind([&](auto kind) { shifts(separation, kind); }); });
   for (std::size_t a = 0; a < p.n_fluid; ++a) p.position[a] += shift[a];
 }
 
