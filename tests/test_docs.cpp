@@ -91,6 +91,8 @@ TEST(CaseFileDocs, EveryKeyAndDefaultAsTheCodeHasThem) {
       isph::case_to_table(isph::CaseFile(isph::scheme_defaults(isph::Scheme::isph)));
   const toml::table paper =
       isph::case_to_table(isph::CaseFile(isph::scheme_defaults(isph::Scheme::paper)));
+  const toml::table exact =
+      isph::case_to_table(isph::CaseFile(isph::scheme_defaults(isph::Scheme::exact_projection)));
   const std::set<std::string> required = {"spacing", "end"};
   int checked = 0;
   for (const char* section : {"fluid", "particles", "time", "ppe", "boundary", "stabilisation"}) {
@@ -105,13 +107,19 @@ TEST(CaseFileDocs, EveryKeyAndDefaultAsTheCodeHasThem) {
         continue;
       }
       const toml::node& p = *paper[section][k].node();
+      const toml::node& e = *exact[section][k].node();
       std::smatch parts;
-      if (std::regex_match(text, parts, std::regex(R"(isph: (.+), paper: (.+))"))) {
+      // "isph: X, paper: Y[, exact_projection: Z]"; without Z the exact_projection preset has
+      // isph's value.
+      if (std::regex_match(text, parts,
+                           std::regex(R"(isph: (.+?), paper: (.+?)(, exact_projection: (.+))?)"))) {
         EXPECT_TRUE(same_value(parts[1], value)) << section << "." << k << ": docs say " << text;
         EXPECT_TRUE(same_value(parts[2], p)) << section << "." << k << ": docs say " << text;
+        EXPECT_TRUE(same_value(parts[4].matched ? parts[4].str() : parts[1].str(), e))
+            << section << "." << k << ": docs say " << text;
       } else {
         EXPECT_TRUE(same_value(text, value)) << section << "." << k << ": docs say " << text;
-        EXPECT_TRUE(same_value(text, p))
+        EXPECT_TRUE(same_value(text, p) && same_value(text, e))
             << section << "." << k << ": the default differs between the schemes, docs say "
             << text;
       }
@@ -145,6 +153,7 @@ TEST(CaseFileDocs, EveryNamedChoiceListsTheCodesNames) {
   expect_names<isph::PpeSolver>("ppe", "solver");
   expect_names<isph::Preconditioner>("ppe", "preconditioner");
   expect_names<isph::WallTangent>("ppe", "wall_tangent");
+  expect_names<isph::WallContact>("ppe", "wall_contact");
   expect_names<isph::DummyPressure>("boundary", "dummy_pressure");
   expect_names<isph::Shifting>("stabilisation", "shifting");
   expect_names<isph::FluidSide>("wall", "fluid_side");

@@ -3,10 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "isph/cases/builder.hpp"
 #include "isph/io/case_reader.hpp"
+#include "isph/ppe/assembly.hpp"
 #include "isph/solver/simulation.hpp"
 
 namespace {
@@ -115,6 +118,50 @@ TEST(SimulationStages, FluidRowsListTheirFluidNeighboursInIndexOrder) {
     }
   }
   EXPECT_GT(checked, 15L * static_cast<long>(n_fluid));
+}
+
+// ppe.wall_contact = "approach" (docs/numerics.md §5): a wall particle the free-surface
+// criterion puts on the free surface becomes an unknown when fluid converges on it, with the
+// kinematic source; one the fluid leaves, or does not touch, stays on the free surface. The
+// still tank's water is set moving at 1 m/s towards the right wall, with the density source, whose
+// criterion (rho* < 0.99 rho0) flags the wall particles at and above the surface.
+TEST(SimulationStages, WallContactTakesOnlyWallParticlesTheFluidMovesInto) {
+  for (const std::string contact : {"criterion", "approach"}) {
+    SCOPED_TRACE("ppe.wall_contact = " + contact);
+    const isph::Case c = isph::read_case(
+        std::string(ISPH_SOURCE_DIR) + "/cases/hydrostatic.toml",
+        {"particles.spacing=0.05", "ppe.source_term=density", "ppe.wall_contact=" + contact});
+    isph::BuiltCase built = isph::build_case(c);
+    for (std::size_t a = 0; a < built.particles.n_fluid; ++a) built.particles.velocity[a] = {1, 0};
+    isph::Simulation sim(c, std::move(built));
+    sim.begin_step(sim.time_step());
+    sim.predict();
+    sim.density_and_free_surface();
+    const auto& p = sim.particles();
+    const std::vector<std::uint8_t> by_criterion(p.free_surface.begin(), p.free_surface.end());
+    sim.pressure_source();
+    const auto& s = sim.step_state();
+    const double theta = 1.0, rho0 = c.fluid.rest_density;
+    int taken = 0;
+    for (std::size_t a = 0; a < p.n_rows(); ++a) {
+      if (p.free_surface[a] == by_criterion[a]) {
+        ASSERT_EQ(s.source[a], isph::ppe_source(theta, rho0, p.density[a], s.divergence[a], s.dt));
+        continue;
+      }
+      ++taken;
+      ASSERT_EQ(contact, "approach");
+      ASSERT_EQ(by_criterion[a], 1);
+      ASSERT_GE(a, p.first_wall()) << "a fluid particle changed";
+      EXPECT_GT(p.position[a].x, 0.9) << "only the right wall is met by the flow";
+      EXPECT_LT(s.divergence[a], 0.0);
+      EXPECT_EQ(s.source[a],
+                isph::wall_contact_source(theta, rho0, p.density[a], s.divergence[a], s.dt));
+      EXPECT_LT(s.source[a], 0.0) << "the source of a wall row the fluid presses on pushes back";
+    }
+    if (contact == "approach") {
+      EXPECT_GE(taken, 2);
+    }
+  }
 }
 
 }  // namespace

@@ -52,6 +52,10 @@ enum class DummyPressure { wall, hydrostatic };
 // The tangential velocity a wall particle's PPE row takes as its own in the divergence
 // (Eq. 18): the wall's (the paper), or the mean of its fluid neighbours' (docs/numerics.md §5).
 enum class WallTangent { wall, fluid };
+// Which wall particles are unknowns of the PPE: those the free-surface criterion leaves off the
+// free surface (the paper), or those and also the ones fluid is converging on, which then take
+// the kinematic condition as their source (docs/numerics.md §5, "Wall contact").
+enum class WallContact { criterion, approach };
 enum class Preconditioner { ilut, jacobi };
 // The PPE linear solver: Eigen's BiCGSTAB (preconditioner below), hypre's BoomerAMG under a
 // Krylov method, or auto: Eigen below auto_crossover unknowns, hypre from there on.
@@ -99,6 +103,7 @@ struct PpeParams {
   // "fluid": fluid sliding along a wall makes no divergence in the wall particles' rows (the
   // source and the exact projection's rows; corner particles keep the wall's velocity).
   WallTangent wall_tangent = WallTangent::wall;
+  WallContact wall_contact = WallContact::criterion;
 
   // The free-surface criterion in force: "auto" is the density criterion where the density
   // part of the source dominates (theta >= 0.2: density, and mixed with a large theta), the

@@ -13,7 +13,7 @@ namespace isph {
 
 // A named set of defaults for the numerical scheme (the top-level key `scheme`); every key a
 // case file sets explicitly overrides its preset value. See scheme_defaults().
-enum class Scheme { isph, paper };
+enum class Scheme { isph, paper, exact_projection };
 
 struct Case {
   std::string name;
@@ -67,16 +67,26 @@ inline double default_tolerance(const PpeParams& ppe, const TimeParams& time) {
 //   and at the contact line of still water.
 // - "paper": the paper's scheme as published: no stabiliser, the density free-surface
 //   criterion and the plain pressure gradient of Eq. 17 on surface particles.
+// - "exact_projection": "isph" without the wall guard, whose walls hold by the PPE instead: the
+//   exact projection with 2 % of Eq. 19, the wall rows' tangent the fluid's and wall contact
+//   (docs/numerics.md §5). It keeps every particle of the shipped cases; it costs about 2.5x a
+//   step, and its impact pressures score further from Buchner's than "isph"'s
+//   (docs/results/colagrossi).
 inline Case scheme_defaults(Scheme scheme) {
   Case c;
   c.scheme = scheme;
   c.ppe.solver = PpeSolver::automatic;
   c.ppe.gradient_correction = GradientCorrection::none;  // "kernel" measured: docs/verification.md
-  if (scheme == Scheme::isph) {
-    c.stabilisation.wall_guard = true;
+  if (scheme != Scheme::paper) {
+    c.stabilisation.wall_guard = scheme == Scheme::isph;
     c.stabilisation.shifting = Shifting::lind2012;
     c.stabilisation.clamp_negative_pressure = true;
     c.ppe.theta_reference_cfl = 0.2;
+    if (scheme == Scheme::exact_projection) {
+      c.ppe.laplacian_share = 0.02;
+      c.ppe.wall_tangent = WallTangent::fluid;
+      c.ppe.wall_contact = WallContact::approach;
+    }
   } else {
     c.ppe.free_surface_criterion = SurfaceCriterion::density;
     c.ppe.free_surface_gradient = SurfaceGradient::symmetric;

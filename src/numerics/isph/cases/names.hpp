@@ -20,7 +20,8 @@ using Named = std::pair<std::string_view, E>;
 template <>
 struct NameTable<Scheme> {
   static constexpr std::array entries{Named<Scheme>{"isph", Scheme::isph},
-                                      Named<Scheme>{"paper", Scheme::paper}};
+                                      Named<Scheme>{"paper", Scheme::paper},
+                                      Named<Scheme>{"exact_projection", Scheme::exact_projection}};
 };
 template <>
 struct NameTable<SourceTerm> {
@@ -86,6 +87,11 @@ template <>
 struct NameTable<WallTangent> {
   static constexpr std::array entries{Named<WallTangent>{"wall", WallTangent::wall},
                                       Named<WallTangent>{"fluid", WallTangent::fluid}};
+};
+template <>
+struct NameTable<WallContact> {
+  static constexpr std::array entries{Named<WallContact>{"criterion", WallContact::criterion},
+                                      Named<WallContact>{"approach", WallContact::approach}};
 };
 template <>
 struct NameTable<Shifting> {

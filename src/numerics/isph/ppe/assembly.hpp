@@ -1,6 +1,7 @@
 #pragma once
 // Assembly of the pressure Poisson equation (Eq. 14 with the Laplacian of Eq. 19).
 #include <Eigen/Sparse>
+#include <algorithm>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -20,6 +21,16 @@ inline double ppe_source(double theta, double rest_density, double density_star,
                          double divergence_star, double dt) {
   return theta * (rest_density - density_star) / (rest_density * dt * dt) +
          (1.0 - theta) * divergence_star / dt;
+}
+
+// The source of a wall row that fluid is converging on (ppe.wall_contact = "approach"): the
+// whole kinematic condition, so that the corrected flow stops at the wall whatever theta is,
+// and of the density part only a compression, since a wall particle's deficit of rho* is the
+// part of its support that is dry, not an expansion the flow can undo.
+inline double wall_contact_source(double theta, double rest_density, double density_star,
+                                  double divergence_star, double dt) {
+  const double excess = std::max(density_star, rest_density) - rest_density;
+  return -theta * excess / (rest_density * dt * dt) + divergence_star / dt;
 }
 
 struct PpeSystem {

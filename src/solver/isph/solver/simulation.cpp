@@ -283,6 +283,15 @@ void Simulation::pressure_source() {
   const double rho0 = case_.fluid.rest_density;
   for (std::size_t a = 0; a < p_.n_rows(); ++a)
     s.source[a] = ppe_source(theta, rho0, p_.density[a], s.divergence[a], s.dt);
+  // Wall contact: a wall particle on the free surface that fluid converges on (div u* < 0 in
+  // its row) becomes an unknown, so that the projection stops the fluid at the wall even when
+  // the fluid arriving is itself on the free surface (a jet's tip, a surge front).
+  if (case_.ppe.wall_contact == WallContact::approach)
+    for (std::size_t a = p_.first_wall(); a < p_.n_rows(); ++a)
+      if (p_.active[a] && p_.free_surface[a] && s.divergence[a] < 0.0) {
+        p_.free_surface[a] = 0;
+        s.source[a] = wall_contact_source(theta, rho0, p_.density[a], s.divergence[a], s.dt);
+      }
 }
 
 void Simulation::assemble_pressure() {

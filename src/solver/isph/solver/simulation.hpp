@@ -107,7 +107,7 @@ class Simulation {
   void begin_step(double dt);
   void predict();                             // Eqs. 3-5 at r_t
   void density_and_free_surface();            // Eq. 16 at r*, free surface (§4)
-  void pressure_source();                     // Eq. 14 with Eq. 18 at r*
+  void pressure_source();                     // Eq. 14 with Eq. 18 at r*; wall contact
   void assemble_pressure();                   // Eq. 19
   void solve_pressure();                      // the PPE, warm-started from p_t
   void apply_pressure();                      // p to particles, clamp, dummies
