@@ -192,9 +192,9 @@ TEST_P(SchemaOnlyDamBreak, KeepsEveryParticle) {
 // particles of this case through the walls by 1 s; with the exact projection blended in
 // (ppe.laplacian_share = 0.02, docs/numerics.md §5) the walls hold by themselves, here with the
 // wall rows' tangent as the wall's. With the fluid's tangent alone the density and divergence
-// sources left a particle up to 0.05 dx behind a wall line in most runs at cfl 0.198-0.202; with
-// wall contact as well (the exact_projection preset, below) the density source's stay in front,
-// the divergence source's do not (§8).
+// sources left particles behind a wall line in most runs (up to 0.05 dx in an earlier build, the
+// divergence source's 0.11-0.14 dx now); with wall contact as well (the exact_projection preset,
+// below) the density source's stay in front, the divergence source's do not (§8).
 TEST_P(SchemaOnlyDamBreak, ExactProjectionKeepsEveryParticleWithoutTheGuard) {
   TempDir dir;
   expect_every_particle_kept(

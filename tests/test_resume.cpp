@@ -111,8 +111,9 @@ const std::vector<std::string> kStillWater = {"particles.spacing=0.05", "time.en
                                               "time.checkpoint_interval=0.02",
                                               "time.output_interval=0.1"};
 
-// A checkpoint saved before particles.short_range_gradient existed resumes when the case asks
-// for what the older build did ("kernel"), and only then; any other new key is a change.
+// A checkpoint saved before particles.short_range_gradient (or ppe.wall_contact) existed resumes
+// when the case asks for what the older build did ("kernel", "criterion"), and only then; any
+// other new key is a change.
 TEST(Resume, AKeyAddedSinceTheCheckpointCountsAtItsOldBehaviour) {
   const toml::table was{{"particles", toml::table{{"spacing", 0.01}}}};
   auto now = [](const char* key, const char* value) {
@@ -123,6 +124,14 @@ TEST(Resume, AKeyAddedSinceTheCheckpointCountsAtItsOldBehaviour) {
   ASSERT_EQ(changed.size(), 1u);
   EXPECT_NE(changed[0].find("particles.short_range_gradient"), std::string::npos) << changed[0];
   EXPECT_EQ(isph::changed_keys(was, now("kernel", "cubic_spline")).size(), 1u);
+
+  // ppe.wall_contact, added later, likewise resumes as "criterion" only.
+  const toml::table ppe_was{{"ppe", toml::table{{"theta", 0.03}}}};
+  auto ppe_now = [](const char* value) {
+    return toml::table{{"ppe", toml::table{{"theta", 0.03}, {"wall_contact", value}}}};
+  };
+  EXPECT_TRUE(isph::changed_keys(ppe_was, ppe_now("criterion")).empty());
+  EXPECT_EQ(isph::changed_keys(ppe_was, ppe_now("approach")).size(), 1u);
 }
 
 TEST(Resume, KilledThreeTimesGivesTheCsvOfAWholeRun) {

@@ -126,42 +126,61 @@ TEST(SimulationStages, FluidRowsListTheirFluidNeighboursInIndexOrder) {
 // still tank's water is set moving at 1 m/s towards the right wall, with the density source, whose
 // criterion (rho* < 0.99 rho0) flags the wall particles at and above the surface.
 TEST(SimulationStages, WallContactTakesOnlyWallParticlesTheFluidMovesInto) {
-  for (const std::string contact : {"criterion", "approach"}) {
-    SCOPED_TRACE("ppe.wall_contact = " + contact);
-    const isph::Case c = isph::read_case(
-        std::string(ISPH_SOURCE_DIR) + "/cases/hydrostatic.toml",
-        {"particles.spacing=0.05", "ppe.source_term=density", "ppe.wall_contact=" + contact});
-    isph::BuiltCase built = isph::build_case(c);
-    for (std::size_t a = 0; a < built.particles.n_fluid; ++a) built.particles.velocity[a] = {1, 0};
-    isph::Simulation sim(c, std::move(built));
-    sim.begin_step(sim.time_step());
-    sim.predict();
-    sim.density_and_free_surface();
-    const auto& p = sim.particles();
-    const std::vector<std::uint8_t> by_criterion(p.free_surface.begin(), p.free_surface.end());
-    sim.pressure_source();
-    const auto& s = sim.step_state();
-    const double theta = 1.0, rho0 = c.fluid.rest_density;
-    int taken = 0;
-    for (std::size_t a = 0; a < p.n_rows(); ++a) {
-      if (p.free_surface[a] == by_criterion[a]) {
-        ASSERT_EQ(s.source[a], isph::ppe_source(theta, rho0, p.density[a], s.divergence[a], s.dt));
-        continue;
+  for (const std::string tangent : {"wall", "fluid"})
+    for (const std::string contact : {"criterion", "approach"}) {
+      SCOPED_TRACE("ppe.wall_tangent = " + tangent + ", ppe.wall_contact = " + contact);
+      const isph::Case c =
+          isph::read_case(std::string(ISPH_SOURCE_DIR) + "/cases/hydrostatic.toml",
+                          {"particles.spacing=0.05", "ppe.source_term=density",
+                           "ppe.wall_tangent=" + tangent, "ppe.wall_contact=" + contact});
+      isph::BuiltCase built = isph::build_case(c);
+      for (std::size_t a = 0; a < built.particles.n_fluid; ++a)
+        built.particles.velocity[a] = {1, 0};
+      isph::Simulation sim(c, std::move(built));
+      sim.begin_step(sim.time_step());
+      sim.predict();
+      sim.density_and_free_surface();
+      const auto& p = sim.particles();
+      const std::vector<std::uint8_t> by_criterion(p.free_surface.begin(), p.free_surface.end());
+      sim.pressure_source();
+      const auto& s = sim.step_state();
+      const double theta = 1.0, rho0 = c.fluid.rest_density;
+      int taken = 0;
+      for (std::size_t a = 0; a < p.n_rows(); ++a) {
+        bool wet = false;
+        for (int k = s.pairs.begin(a); k < s.pairs.end(a); ++k)
+          wet = wet || static_cast<std::size_t>(s.pairs.neighbour(k)) < p.n_fluid;
+        const bool pressed = a >= p.first_wall() && by_criterion[a] && s.divergence[a] < 0.0 && wet;
+        if (p.free_surface[a] == by_criterion[a]) {
+          ASSERT_FALSE(pressed && contact == "approach") << "wall particle " << a << " not taken";
+          ASSERT_EQ(s.source[a],
+                    isph::ppe_source(theta, rho0, p.density[a], s.divergence[a], s.dt));
+          continue;
+        }
+        ++taken;
+        ASSERT_EQ(contact, "approach");
+        ASSERT_TRUE(pressed) << "particle " << a;
+        EXPECT_GT(p.position[a].x, 0.9) << "only the right wall is met by the flow";
+        EXPECT_EQ(s.source[a],
+                  isph::wall_contact_source(theta, rho0, p.density[a], s.divergence[a], s.dt));
+        EXPECT_LT(s.source[a], 0.0) << "the source of a wall row the fluid presses on pushes back";
       }
-      ++taken;
-      ASSERT_EQ(contact, "approach");
-      ASSERT_EQ(by_criterion[a], 1);
-      ASSERT_GE(a, p.first_wall()) << "a fluid particle changed";
-      EXPECT_GT(p.position[a].x, 0.9) << "only the right wall is met by the flow";
-      EXPECT_LT(s.divergence[a], 0.0);
-      EXPECT_EQ(s.source[a],
-                isph::wall_contact_source(theta, rho0, p.density[a], s.divergence[a], s.dt));
-      EXPECT_LT(s.source[a], 0.0) << "the source of a wall row the fluid presses on pushes back";
+      if (contact == "approach") {
+        EXPECT_GE(taken, 2);
+      }
     }
-    if (contact == "approach") {
-      EXPECT_GE(taken, 2);
-    }
-  }
+}
+
+// The source of a wall row held by contact: the kinematic term, and of the density term only a
+// compression, which pushes back too.
+TEST(WallContactSource, PushesBackOnConvergenceAndCompressionOnly) {
+  const double rho0 = 1000, dt = 1e-3;
+  EXPECT_EQ(isph::wall_contact_source(1.0, rho0, 900.0, -2.0, dt), -2.0 / dt);
+  EXPECT_EQ(isph::wall_contact_source(0.0, rho0, 1100.0, -2.0, dt), -2.0 / dt);
+  EXPECT_DOUBLE_EQ(isph::wall_contact_source(0.5, rho0, 1010.0, -2.0, dt),
+                   -0.5 * 10.0 / (rho0 * dt * dt) - 2.0 / dt);
+  // The same compression in a fluid row's source has the same sign.
+  EXPECT_LT(isph::ppe_source(1.0, rho0, 1010.0, 0.0, dt), 0.0);
 }
 
 }  // namespace

@@ -69,9 +69,10 @@ inline double default_tolerance(const PpeParams& ppe, const TimeParams& time) {
 //   criterion and the plain pressure gradient of Eq. 17 on surface particles.
 // - "exact_projection": "isph" without the wall guard, whose walls hold by the PPE instead: the
 //   exact projection with 2 % of Eq. 19, the wall rows' tangent the fluid's and wall contact
-//   (docs/numerics.md §5). It keeps every particle of the shipped cases; it costs about 2.5x a
-//   step, and its impact pressures score further from Buchner's than "isph"'s
-//   (docs/results/colagrossi).
+//   (docs/numerics.md §5). It keeps every particle of the cases measured (Lee, Colagrossi, the
+//   hydrostatic tank, schema-only dam breaks, all three source terms; docs/numerics.md §8); it
+//   costs about 2.5x a step, and its impact pressures score further from Buchner's than
+//   "isph"'s (docs/results/colagrossi).
 inline Case scheme_defaults(Scheme scheme) {
   Case c;
   c.scheme = scheme;

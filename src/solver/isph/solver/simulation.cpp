@@ -265,6 +265,15 @@ void Simulation::density_and_free_surface() {
                              : 0;
 }
 
+bool Simulation::has_fluid_neighbour(std::size_t a) const {
+  const KernelPairs& pairs = state_.pairs;
+  for (int k = pairs.begin(a); k < pairs.end(a); ++k) {
+    const auto b = static_cast<std::size_t>(pairs.neighbour(k));
+    if (b < p_.n_fluid && p_.active[b]) return true;
+  }
+  return false;
+}
+
 void Simulation::pressure_source() {
   StepState& s = state_;
   StageTimer timer(times_.source);
@@ -284,11 +293,12 @@ void Simulation::pressure_source() {
   for (std::size_t a = 0; a < p_.n_rows(); ++a)
     s.source[a] = ppe_source(theta, rho0, p_.density[a], s.divergence[a], s.dt);
   // Wall contact: a wall particle on the free surface that fluid converges on (div u* < 0 in
-  // its row) becomes an unknown, so that the projection stops the fluid at the wall even when
-  // the fluid arriving is itself on the free surface (a jet's tip, a surge front).
+  // its row, and a fluid neighbour) becomes an unknown, so that the projection stops the fluid
+  // at the wall even when the fluid arriving is itself on the free surface (a jet's tip, a surge
+  // front).
   if (case_.ppe.wall_contact == WallContact::approach)
     for (std::size_t a = p_.first_wall(); a < p_.n_rows(); ++a)
-      if (p_.active[a] && p_.free_surface[a] && s.divergence[a] < 0.0) {
+      if (p_.active[a] && p_.free_surface[a] && s.divergence[a] < 0.0 && has_fluid_neighbour(a)) {
         p_.free_surface[a] = 0;
         s.source[a] = wall_contact_source(theta, rho0, p_.density[a], s.divergence[a], s.dt);
       }

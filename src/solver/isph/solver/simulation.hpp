@@ -157,6 +157,7 @@ class Simulation {
   const std::vector<WaveGauge>& wave_gauges() const { return wave_gauges_; }
 
  private:
+  bool has_fluid_neighbour(std::size_t a) const;  // an active fluid particle among a's pairs
   void sort_fluid_by_cell();
   void ensure_neighbours();
   void build_pairs_and_density();
