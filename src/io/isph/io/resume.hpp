@@ -39,7 +39,7 @@ long live_run(const std::filesystem::path& json);
 // The dotted keys whose values differ between two resolved configurations (case_to_table),
 // each as "key: was A, now B"; arrays of tables are compared whole, under their own key. A key
 // added after `was` was saved counts as unchanged at the value that does what older runs did
-// (particles.short_range_gradient = "kernel").
+// (the table kAddedKeys in resume.cpp).
 std::vector<std::string> changed_keys(const toml::table& was, const toml::table& now,
                                       const std::string& prefix = "");
 
