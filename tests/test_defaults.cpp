@@ -3,8 +3,10 @@
 // shipped case resembles keeps every particle with each source term.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "isph/boundary/walls.hpp"
@@ -219,5 +221,59 @@ TEST_P(SchemaOnlyDamBreak, ExactProjectionSchemeKeepsEveryParticleInFrontOfTheWa
 
 INSTANTIATE_TEST_SUITE_P(SourceTerms, SchemaOnlyDamBreak,
                          ::testing::Values("density", "divergence", "mixed"));
+
+// Beyond a segment's end the signed distance is the distance to the end point: at a step's
+// convex corner (0.6, 0.08), a point 0.22 m above it and 1 mm left of the face's line is 0.22 m
+// from the face, not 1 mm; past the top of a wall it is behind by its distance to the top.
+TEST(WallDistance, BeyondASegmentsEndIsTheDistanceToTheEnd) {
+  isph::WallSpec step{"step", {{0.0, 0.0}, {0.6, 0.0}, {0.6, 0.08}, {1.0, 0.08}}};
+  const auto segments = isph::wall_segments({step});
+  ASSERT_EQ(segments.size(), 3u);
+  const isph::WallSegment& face = segments[1];
+  EXPECT_NEAR(isph::signed_distance_to_segment(face, {0.599, 0.3}), std::hypot(0.001, 0.22), 1e-12);
+  EXPECT_NEAR(isph::signed_distance_to_segment(face, {0.599, 0.04}), 0.001, 1e-12);
+  EXPECT_NEAR(isph::signed_distance_to_segment(face, {0.601, 0.04}), -0.001, 1e-12);
+  EXPECT_NEAR(isph::signed_distance_to_segment(face, {0.601, 0.1}), -std::hypot(0.001, 0.02),
+              1e-12);
+}
+
+// A 0.3 m x 0.6 m column released over a bed with a 0.08 m step up at x = 0.6 m, onto a wall at
+// x = 1 m, dx 0.02. The wall guard once measured distances to the step face's line rather than
+// to the face, so above the corner it pushed the water back from an invisible wall: the front
+// stopped at 0.62-0.63 m and climbed (density and mixed, t = 0.45 s). Now the front is at the
+// far wall by then (0.995 m with the defaults, 0.975-0.992 m with the exact_projection preset)
+// and every particle is kept to 1 s. The walls rise to 2 m so that the run-up stays inside.
+class DamBreakOverAStep : public ::testing::TestWithParam<std::tuple<std::string, std::string>> {};
+
+TEST_P(DamBreakOverAStep, ReachesTheFarWallAndKeepsEveryParticle) {
+  TempDir dir;
+  const std::string file = (dir / "step.toml").string();
+  std::ofstream(file) << R"(name = "dam_break_over_a_step"
+[particles]
+spacing = 0.02
+[time]
+end = 1.0
+[[fluid_block]]
+min = [0.0, 0.0]
+max = [0.3, 0.6]
+[[wall]]
+name = "tank"
+points = [[0.0, 2.0], [0.0, 0.0], [0.6, 0.0], [0.6, 0.08], [1.0, 0.08], [1.0, 2.0]]
+)";
+  const auto [scheme, source] = GetParam();
+  const isph::Case c = isph::read_case(file, {"scheme=" + scheme, "ppe.source_term=" + source});
+  isph::Simulation sim(c);
+  while (sim.time() < 0.45) ASSERT_NO_THROW(sim.step()) << sim.time();
+  EXPECT_GT(sim.diagnostics().front_x, 0.95);
+  while (sim.time() < c.time.end * (1 - 1e-12)) ASSERT_NO_THROW(sim.step()) << sim.time();
+  EXPECT_EQ(sim.diagnostics().escaped, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(SchemesAndSourceTerms, DamBreakOverAStep,
+                         ::testing::Combine(::testing::Values("isph", "exact_projection"),
+                                            ::testing::Values("density", "divergence", "mixed")),
+                         [](const auto& info) {
+                           return std::get<0>(info.param) + "_" + std::get<1>(info.param);
+                         });
 
 }  // namespace

@@ -33,7 +33,8 @@ double distance_to_segment(const WallSegment& s, Vec2 p) {
 }
 
 double signed_distance_to_segment(const WallSegment& s, Vec2 p) {
-  return dot(p - s.a, s.fluid_normal);
+  const double d = distance_to_segment(s, p);
+  return dot(p - s.a, s.fluid_normal) < 0.0 ? -d : d;
 }
 
 NearestSegment nearest_segment(const std::vector<WallSegment>& segments, Vec2 p) {

@@ -17,7 +17,10 @@ struct WallSegment {
 
 std::vector<WallSegment> wall_segments(const std::vector<WallSpec>& walls);
 
-// Distance from p to segment s and the signed normal distance (positive on the fluid side).
+// Distance from p to segment s, and that distance signed by the side of the segment's line
+// (positive on the fluid side). Beyond an end the distance is to the end point, not to the
+// line: above a step's convex corner a point near the line of the step face is not near
+// the wall.
 double distance_to_segment(const WallSegment& s, Vec2 p);
 double signed_distance_to_segment(const WallSegment& s, Vec2 p);
 
