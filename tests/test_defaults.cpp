@@ -178,10 +178,14 @@ void expect_every_particle_kept(const isph::Case& c, Behind check = Behind::at_t
   isph::Simulation sim(c);
   while (sim.time() < c.time.end * (1 - 1e-12)) {
     ASSERT_NO_THROW(sim.step()) << sim.time();
-    if (check == Behind::after_every_step) ASSERT_EQ(behind_a_wall_line(sim), 0);
+    if (check == Behind::after_every_step) {
+      ASSERT_EQ(behind_a_wall_line(sim), 0);
+    }
   }
   EXPECT_EQ(sim.diagnostics().escaped, 0);
-  if (check != Behind::never) EXPECT_EQ(behind_a_wall_line(sim), 0);
+  if (check != Behind::never) {
+    EXPECT_EQ(behind_a_wall_line(sim), 0);
+  }
 }
 
 TEST_P(SchemaOnlyDamBreak, KeepsEveryParticle) {
@@ -226,7 +230,8 @@ INSTANTIATE_TEST_SUITE_P(SourceTerms, SchemaOnlyDamBreak,
 // convex corner (0.6, 0.08), a point 0.22 m above it and 1 mm left of the face's line is 0.22 m
 // from the face, not 1 mm; past the top of a wall it is behind by its distance to the top.
 TEST(WallDistance, BeyondASegmentsEndIsTheDistanceToTheEnd) {
-  isph::WallSpec step{"step", {{0.0, 0.0}, {0.6, 0.0}, {0.6, 0.08}, {1.0, 0.08}}};
+  isph::WallSpec step;
+  step.points = {{0.0, 0.0}, {0.6, 0.0}, {0.6, 0.08}, {1.0, 0.08}};
   const auto segments = isph::wall_segments({step});
   ASSERT_EQ(segments.size(), 3u);
   const isph::WallSegment& face = segments[1];

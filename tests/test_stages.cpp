@@ -2,6 +2,7 @@
 // stage promises about the state it leaves (docs/numerics.md §2-§7).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -181,6 +182,37 @@ TEST(WallContactSource, PushesBackOnConvergenceAndCompressionOnly) {
                    -0.5 * 10.0 / (rho0 * dt * dt) - 2.0 / dt);
   // The same compression in a fluid row's source has the same sign.
   EXPECT_LT(isph::ppe_source(1.0, rho0, 1010.0, 0.0, dt), 0.0);
+}
+
+// enforce_walls() records how each particle left: one moved over the top of the hydrostatic
+// tank's open left wall, one under its floor, one above the domain box.
+TEST(SimulationStages, EscapesSayHowTheParticleLeft) {
+  const isph::Case c =
+      isph::read_case(std::string(ISPH_SOURCE_DIR) + "/cases/hydrostatic.toml",
+                      {"particles.spacing=0.05", "boundary.max_escaped_fraction=0.1"});
+  isph::Simulation sim(c);
+  isph::SimulationState state = sim.checkpoint_state();
+  auto& p = state.particles;
+  p.position[0] = {-0.1, 0.9};
+  p.position[1] = {0.5, -0.1};
+  p.position[2] = {0.5, 10.0};
+  const int ids[] = {p.id[0], p.id[1], p.id[2]};
+  sim.restore(std::move(state));
+  sim.step();
+  const auto& e = sim.escapes();
+  ASSERT_EQ(e.size(), 3u);
+  EXPECT_EQ(sim.diagnostics().escaped, 3);
+  using Route = isph::Escape::Route;
+  const Route routes[] = {Route::over_a_wall_end, Route::through_a_wall, Route::out_of_the_domain};
+  for (int k = 0; k < 3; ++k) {
+    SCOPED_TRACE(k);
+    const auto it = std::find_if(e.begin(), e.end(), [&](const auto& x) { return x.id == ids[k]; });
+    ASSERT_NE(it, e.end());
+    EXPECT_EQ(it->route, routes[k]);
+    EXPECT_EQ(it->wall, k < 2 ? 0 : -1);
+    EXPECT_EQ(it->step, 1);
+    EXPECT_DOUBLE_EQ(it->time, sim.time());
+  }
 }
 
 }  // namespace

@@ -36,6 +36,45 @@ std::string utc_now() {
   return text;
 }
 
+// One line on stderr for each fluid particle that left the flow since the last call, for the
+// first kEscapeLines of the run; diagnostics.csv counts them all.
+constexpr std::size_t kEscapeLines = 20;
+
+void report_escapes(const Simulation& sim, std::size_t& reported, bool progress) {
+  const std::vector<Escape>& escapes = sim.escapes();
+  if (reported >= escapes.size()) return;
+  if (progress) std::fprintf(stderr, "\r%80s\r", "");
+  for (; reported < escapes.size(); ++reported) {
+    if (reported == kEscapeLines) {
+      std::fprintf(stderr,
+                   "isph: further particles that leave are counted in diagnostics.csv "
+                   "(escaped) but not listed\n");
+    }
+    if (reported >= kEscapeLines) continue;
+    const Escape& e = escapes[reported];
+    const auto wall = [&] { return sim.config().walls[static_cast<std::size_t>(e.wall)].name; };
+    std::string how;
+    switch (e.route) {
+      case Escape::Route::through_a_wall:
+        how = fmt::format("behind wall \"{}\"", wall());
+        break;
+      case Escape::Route::over_a_wall_end:
+        how = fmt::format("over the end of wall \"{}\"", wall());
+        break;
+      case Escape::Route::out_of_the_domain:
+        how = "out of the domain box";
+        break;
+      case Escape::Route::not_finite:
+        how = "with a position that is not finite";
+        break;
+    }
+    std::fprintf(
+        stderr,
+        "isph: fluid particle %d left the flow at step %ld (t = %.6g s), %s, at (%.4g, %.4g) m\n",
+        e.id, e.step, e.time, how.c_str(), e.position.x, e.position.y);
+  }
+}
+
 std::string run_json(const CaseFile& c, const Simulation& sim, const char* status,
                      const RunSummary& s, const std::string& started_at, double output_seconds) {
   const Particles& p = sim.particles();
@@ -218,6 +257,7 @@ RunSummary run_case(const CaseFile& c, Simulation& sim, const std::filesystem::p
     checkpoint_step = sim.step_count();
   };
   auto last_progress = Clock::now();
+  std::size_t escapes_reported = 0;
   while (summary.status == RunStatus::completed && sim.time() < end * (1.0 - 1e-12) &&
          (c.time.max_steps < 0 || sim.step_count() < c.time.max_steps)) {
     if (options.stop && options.stop->load() != 0) {
@@ -228,7 +268,9 @@ RunSummary run_case(const CaseFile& c, Simulation& sim, const std::filesystem::p
     if (governor) governor->between_steps();
     try {
       sim.step();
+      report_escapes(sim, escapes_reported, options.progress);
     } catch (const SimulationError& e) {
+      report_escapes(sim, escapes_reported, options.progress);
       fail(e.what());
       break;
     } catch (const std::exception& e) {

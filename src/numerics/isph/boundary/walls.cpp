@@ -7,10 +7,16 @@
 
 namespace isph {
 
+bool is_closed(const WallSpec& w) {
+  return w.points.size() > 2 &&
+         norm(w.points.front() - w.points.back()) < 1e-12 * (1.0 + norm(w.points.front()));
+}
+
 std::vector<WallSegment> wall_segments(const std::vector<WallSpec>& walls) {
   std::vector<WallSegment> out;
   for (std::size_t w = 0; w < walls.size(); ++w) {
     const auto& pts = walls[w].points;
+    const std::size_t first = out.size();
     for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
       WallSegment s;
       s.a = pts[i];
@@ -22,6 +28,10 @@ std::vector<WallSegment> wall_segments(const std::vector<WallSpec>& walls) {
       s.fluid_normal = walls[w].fluid_side == FluidSide::left ? left : -left;
       s.wall = static_cast<int>(w);
       out.push_back(s);
+    }
+    if (out.size() > first && !is_closed(walls[w])) {
+      out[first].a_free = true;
+      out.back().b_free = true;
     }
   }
   return out;
@@ -35,6 +45,11 @@ double distance_to_segment(const WallSegment& s, Vec2 p) {
 double signed_distance_to_segment(const WallSegment& s, Vec2 p) {
   const double d = distance_to_segment(s, p);
   return dot(p - s.a, s.fluid_normal) < 0.0 ? -d : d;
+}
+
+bool nearest_is_a_free_end(const WallSegment& s, Vec2 p) {
+  const double t = dot(p - s.a, s.tangent);
+  return (t <= 0.0 && s.a_free) || (t >= s.length && s.b_free);
 }
 
 NearestSegment nearest_segment(const std::vector<WallSegment>& segments, Vec2 p) {
@@ -191,9 +206,7 @@ BoundarySet build_boundary(const std::vector<WallSegment>& segments,
     if (si + 1 < segments.size() && segments[si + 1].wall == s1.wall) {
       s2 = &segments[si + 1];
     } else {
-      const bool closed = spec.points.size() > 2 && norm(spec.points.front() - spec.points.back()) <
-                                                        1e-12 * (1.0 + norm(spec.points.front()));
-      if (!closed) continue;
+      if (!is_closed(spec)) continue;
       for (std::size_t k = 0; k < segments.size(); ++k)
         if (segments[k].wall == s1.wall) {
           s2 = &segments[k];

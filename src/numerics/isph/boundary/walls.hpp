@@ -13,8 +13,12 @@ struct WallSegment {
   Vec2 fluid_normal;  // unit, pointing to the fluid side
   double length = 0.0;
   int wall = 0;  // index into the walls given to wall_segments()
+  // Ends that no other segment of the wall joins: the first and last points of an open wall.
+  bool a_free = false, b_free = false;
 };
 
+// A wall is closed (its last point joins its first, corner included) when the two coincide.
+bool is_closed(const WallSpec& w);
 std::vector<WallSegment> wall_segments(const std::vector<WallSpec>& walls);
 
 // Distance from p to segment s, and that distance signed by the side of the segment's line
@@ -23,6 +27,8 @@ std::vector<WallSegment> wall_segments(const std::vector<WallSpec>& walls);
 // the wall.
 double distance_to_segment(const WallSegment& s, Vec2 p);
 double signed_distance_to_segment(const WallSegment& s, Vec2 p);
+// Whether the point of s nearest to p is a free end (p is past the top of an open wall).
+bool nearest_is_a_free_end(const WallSegment& s, Vec2 p);
 
 // The segment closest to p (index -1 and infinite distance when there is none).
 struct NearestSegment {

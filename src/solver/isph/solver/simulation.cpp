@@ -405,7 +405,10 @@ void Simulation::enforce_walls() {
   for (std::size_t a = 0; a < p_.n_fluid; ++a) {
     if (!p_.active[a]) continue;
     Vec2& x = p_.position[a];
+    Escape::Route route =
+        !is_finite(x) ? Escape::Route::not_finite : Escape::Route::out_of_the_domain;
     bool out = !in_box(x, domain_lo_, domain_hi_) || !is_finite(x);
+    int wall = -1;
     if (!out && !segments_.empty()) {
       const WallSegment& nearest =
           segments_[static_cast<std::size_t>(nearest_segment(segments_, x).index)];
@@ -419,9 +422,13 @@ void Simulation::enforce_walls() {
         ++corrected;
       } else {
         out = sd < -behind - 1e-9;
+        wall = nearest.wall;
+        route = nearest_is_a_free_end(nearest, x) ? Escape::Route::over_a_wall_end
+                                                  : Escape::Route::through_a_wall;
       }
     }
     if (out) {
+      escapes_.push_back({diag_.step + 1, diag_.time + state_.dt, p_.id[a], x, route, wall});
       p_.active[a] = 0;
       p_.velocity[a] = {};
       p_.pressure[a] = 0.0;

@@ -40,6 +40,17 @@ struct StepDiagnostics {
   double ppe_solve_seconds = 0.0;
 };
 
+// A fluid particle that left the flow (docs/numerics.md §9): when, where it was frozen, and how.
+struct Escape {
+  enum class Route { through_a_wall, over_a_wall_end, out_of_the_domain, not_finite };
+  long step = 0;      // the step it left in
+  double time = 0.0;  // s, at that step's end
+  int id = 0;         // Particles::id
+  Vec2 position;
+  Route route = Route::out_of_the_domain;
+  int wall = -1;  // index into Case::walls for the two wall routes
+};
+
 // Wall-clock seconds spent in each stage, summed over the run (neighbour-list builds apart).
 struct StageTimes {
   double neighbours = 0, predict = 0, density_and_free_surface = 0, source = 0, assembly = 0,
@@ -138,6 +149,9 @@ class Simulation {
   const PpeSystem& ppe_system() const { return ppe_; }
   const StepDiagnostics& diagnostics() const { return diag_; }
   const StageTimes& stage_times() const { return times_; }
+  // The escapes of this object's steps, in order (a run resumed from a checkpoint lists only its
+  // own; a step that failed and was undone keeps its entries, which tell where it failed).
+  const std::vector<Escape>& escapes() const { return escapes_; }
   double time() const { return diag_.time; }
   long step_count() const { return diag_.step; }
   long neighbour_builds() const { return neighbours_.builds(); }
@@ -165,6 +179,7 @@ class Simulation {
   Case case_;
   Particles p_;
   std::vector<WallSegment> segments_;
+  std::vector<Escape> escapes_;
   Kernel kernel_;
   Periodicity periodicity_;
   NeighbourCache neighbours_;
