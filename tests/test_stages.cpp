@@ -1,6 +1,7 @@
 // The stages of Simulation::step() called one by one: the same state as step(), and what each
 // stage promises about the state it leaves (docs/numerics.md §2-§7).
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -182,6 +183,27 @@ TEST(WallContactSource, PushesBackOnConvergenceAndCompressionOnly) {
                    -0.5 * 10.0 / (rho0 * dt * dt) - 2.0 / dt);
   // The same compression in a fluid row's source has the same sign.
   EXPECT_LT(isph::ppe_source(1.0, rho0, 1010.0, 0.0, dt), 0.0);
+}
+
+// The exact projection's rows (ppe/exact_projection.cpp) are built a block of rows per thread:
+// the matrix, and so the run, are bitwise the same at any thread count.
+TEST(SimulationStages, ExactRowsAreTheSameAtAnyThreadCount) {
+  const isph::Case c =
+      isph::read_case(std::string(ISPH_SOURCE_DIR) + "/cases/dambreak_lee2011.toml",
+                      {"particles.spacing=0.04", "scheme=exact_projection"});
+  const int saved = omp_get_max_threads();
+  std::vector<isph::Simulation> runs;
+  for (int threads : {1, 3}) {
+    omp_set_num_threads(threads);
+    runs.emplace_back(c);
+    for (int n = 0; n < 40; ++n) runs.back().step();
+  }
+  omp_set_num_threads(saved);
+  const auto &a = runs[0].ppe_system().matrix, &b = runs[1].ppe_system().matrix;
+  ASSERT_EQ(a.nonZeros(), b.nonZeros());
+  EXPECT_TRUE(std::equal(a.valuePtr(), a.valuePtr() + a.nonZeros(), b.valuePtr()));
+  EXPECT_TRUE(std::equal(a.innerIndexPtr(), a.innerIndexPtr() + a.nonZeros(), b.innerIndexPtr()));
+  EXPECT_EQ(runs[0].particles().position, runs[1].particles().position);
 }
 
 // enforce_walls() records how each particle left: one moved over the top of the hydrostatic
