@@ -43,9 +43,13 @@ position = [1.5, 0.02]
 TEST(SchemePresets, ResolveAsDocumented) {
   TempDir dir;
   const std::string file = schema_only_dam_break(dir);
+  // The default, "exact_projection": walls held by the PPE, no guard.
   const isph::Case d = isph::read_case(file, {});
-  EXPECT_EQ(d.scheme, isph::Scheme::isph);
-  EXPECT_TRUE(d.stabilisation.wall_guard);
+  EXPECT_EQ(d.scheme, isph::Scheme::exact_projection);
+  EXPECT_FALSE(d.stabilisation.wall_guard);
+  EXPECT_EQ(d.ppe.laplacian_share, 0.02);
+  EXPECT_EQ(d.ppe.wall_tangent, isph::WallTangent::fluid);
+  EXPECT_EQ(d.ppe.wall_contact, isph::WallContact::approach);
   EXPECT_EQ(d.stabilisation.shifting, isph::Shifting::lind2012);
   EXPECT_TRUE(d.stabilisation.clamp_negative_pressure);
   EXPECT_EQ(d.ppe.solver, isph::PpeSolver::automatic);
@@ -62,29 +66,38 @@ TEST(SchemePresets, ResolveAsDocumented) {
   EXPECT_EQ(p.ppe.free_surface_gradient, isph::SurfaceGradient::symmetric);
   EXPECT_EQ(p.ppe.gradient_correction, isph::GradientCorrection::none);
   EXPECT_EQ(p.particles.short_range_gradient, isph::ShortRangeGradient::kernel);
+  EXPECT_EQ(p.ppe.laplacian_share, 1.0);
+  EXPECT_EQ(p.ppe.wall_contact, isph::WallContact::criterion);
   EXPECT_EQ(
       isph::read_case(file, {"particles.short_range_gradient=peak"}).particles.short_range_gradient,
       isph::ShortRangeGradient::peak);
   EXPECT_EQ(isph::read_case(file, {"ppe.gradient_correction=kernel"}).ppe.gradient_correction,
             isph::GradientCorrection::kernel);
 
-  // "exact_projection": "isph" with walls held by the PPE instead of the guard.
-  const isph::Case e = isph::read_case(file, {"scheme=exact_projection"});
-  EXPECT_FALSE(e.stabilisation.wall_guard);
-  EXPECT_EQ(e.stabilisation.shifting, isph::Shifting::lind2012);
-  EXPECT_TRUE(e.stabilisation.clamp_negative_pressure);
-  EXPECT_EQ(e.ppe.laplacian_share, 0.02);
-  EXPECT_EQ(e.ppe.wall_tangent, isph::WallTangent::fluid);
-  EXPECT_EQ(e.ppe.wall_contact, isph::WallContact::approach);
-  EXPECT_EQ(e.ppe.theta_reference_cfl, d.ppe.theta_reference_cfl);
-  EXPECT_EQ(e.time.cfl, d.time.cfl);
-  EXPECT_EQ(d.ppe.laplacian_share, 1.0);
-  EXPECT_EQ(d.ppe.wall_tangent, isph::WallTangent::wall);
-  EXPECT_EQ(d.ppe.wall_contact, isph::WallContact::criterion);
-  EXPECT_EQ(p.ppe.wall_contact, isph::WallContact::criterion);
+  // The density source gets more of Eq. 19 (its still-water pressure swings at 0.02), unless
+  // the file sets the share; the other presets keep Eq. 19 alone whatever the source.
+  EXPECT_EQ(isph::read_case(file, {"ppe.source_term=density"}).ppe.laplacian_share, 0.1);
+  EXPECT_EQ(isph::read_case(file, {"ppe.source_term=divergence"}).ppe.laplacian_share, 0.02);
+  EXPECT_EQ(isph::read_case(file, {"ppe.theta=0.5"}).ppe.laplacian_share, 0.1);
+  EXPECT_EQ(isph::read_case(file, {"ppe.source_term=density", "ppe.laplacian_share=0.02"})
+                .ppe.laplacian_share,
+            0.02);
+  EXPECT_EQ(isph::read_case(file, {"scheme=isph", "ppe.source_term=density"}).ppe.laplacian_share,
+            1.0);
+
+  // "isph": the same stabilisers with the paper's operator and the wall guard.
+  const isph::Case g = isph::read_case(file, {"scheme=isph"});
+  EXPECT_TRUE(g.stabilisation.wall_guard);
+  EXPECT_EQ(g.stabilisation.shifting, isph::Shifting::lind2012);
+  EXPECT_TRUE(g.stabilisation.clamp_negative_pressure);
+  EXPECT_EQ(g.ppe.laplacian_share, 1.0);
+  EXPECT_EQ(g.ppe.wall_tangent, isph::WallTangent::wall);
+  EXPECT_EQ(g.ppe.wall_contact, isph::WallContact::criterion);
+  EXPECT_EQ(g.ppe.theta_reference_cfl, d.ppe.theta_reference_cfl);
+  EXPECT_EQ(g.time.cfl, d.time.cfl);
 
   // A key the file (or --set) gives wins over the preset.
-  EXPECT_FALSE(isph::read_case(file, {"stabilisation.wall_guard=false"}).stabilisation.wall_guard);
+  EXPECT_TRUE(isph::read_case(file, {"stabilisation.wall_guard=true"}).stabilisation.wall_guard);
   EXPECT_TRUE(isph::read_case(file, {"scheme=paper", "stabilisation.wall_guard=true"})
                   .stabilisation.wall_guard);
 
@@ -150,7 +163,7 @@ TEST(SchemePresets, MixedThetaScalesWithTheStep) {
 
 // With the paper's scheme this case loses 9 of 800 particles through the walls by t = 0.56 s
 // (mixed); with the defaults every source term runs to 1 s (past the impact on the far wall at
-// about 0.5 s and the run-up) with no particle lost and none behind a wall line.
+// about 0.5 s and the run-up) with no particle lost and no wall guard (the tests below).
 class SchemaOnlyDamBreak : public ::testing::TestWithParam<std::string> {};
 
 // The fluid particles behind a wall line.
@@ -188,19 +201,14 @@ void expect_every_particle_kept(const isph::Case& c, Behind check = Behind::at_t
   }
 }
 
-TEST_P(SchemaOnlyDamBreak, KeepsEveryParticle) {
-  TempDir dir;
-  expect_every_particle_kept(
-      isph::read_case(schema_only_dam_break(dir), {"ppe.source_term=" + GetParam()}));
-}
-
 // Without the wall guard, Eq. 19's operator loses 1 (density), 1 (divergence) and 7 (mixed)
 // particles of this case through the walls by 1 s; with the exact projection blended in
 // (ppe.laplacian_share = 0.02, docs/numerics.md §5) the walls hold by themselves, here with the
 // wall rows' tangent as the wall's. With the fluid's tangent alone the density and divergence
 // sources left particles behind a wall line in most runs (up to 0.05 dx in an earlier build, the
-// divergence source's 0.11-0.14 dx now); with wall contact as well (the exact_projection preset,
-// below) the density source's stay in front, the divergence source's do not (§8).
+// divergence source's 0.11-0.14 dx now); with wall contact as well (the default
+// exact_projection scheme, below) the density source's stay in front, the divergence source's do
+// not (§8).
 TEST_P(SchemaOnlyDamBreak, ExactProjectionKeepsEveryParticleWithoutTheGuard) {
   TempDir dir;
   expect_every_particle_kept(
@@ -209,17 +217,16 @@ TEST_P(SchemaOnlyDamBreak, ExactProjectionKeepsEveryParticleWithoutTheGuard) {
                        "ppe.laplacian_share=0.02", "ppe.wall_tangent=wall"}));
 }
 
-// The preset: the fluid's tangent and wall contact as well, checked after every step for the
-// density and mixed sources. The divergence source keeps every particle too, but not in front of
-// the bed line: in this case particles running along the bed at 1.5 m/s, compressed to
-// 1.06-1.14 rho0 but at a pressure the solve gives negative (clamped to 0), sink up to 0.26 dx
-// behind it from t = 0.9 s (§8; one is 0.1 dx behind at the end). A source that does not see the
-// density does not stop that drift, so only its escapes are checked.
-TEST_P(SchemaOnlyDamBreak, ExactProjectionSchemeKeepsEveryParticleInFrontOfTheWalls) {
+// The default scheme (exact_projection): the fluid's tangent and wall contact as well, checked
+// after every step for the density and mixed sources. The divergence source keeps every particle
+// too, but not in front of the bed line: in this case particles running along the bed at 1.5 m/s,
+// compressed to 1.06-1.14 rho0 but at a pressure the solve gives negative (clamped to 0), sink up
+// to 0.26 dx behind it from t = 0.9 s (§8; one is 0.1 dx behind at the end). A source that does not
+// see the density does not stop that drift, so only its escapes are checked.
+TEST_P(SchemaOnlyDamBreak, DefaultsKeepEveryParticleInFrontOfTheWalls) {
   TempDir dir;
   expect_every_particle_kept(
-      isph::read_case(schema_only_dam_break(dir),
-                      {"scheme=exact_projection", "ppe.source_term=" + GetParam()}),
+      isph::read_case(schema_only_dam_break(dir), {"ppe.source_term=" + GetParam()}),
       GetParam() == "divergence" ? Behind::never : Behind::after_every_step);
 }
 
@@ -246,7 +253,7 @@ TEST(WallDistance, BeyondASegmentsEndIsTheDistanceToTheEnd) {
 // x = 1 m, dx 0.02. The wall guard once measured distances to the step face's line rather than
 // to the face, so above the corner it pushed the water back from an invisible wall: the front
 // stopped at 0.62-0.63 m and climbed (density and mixed, t = 0.45 s). Now the front is at the
-// far wall by then (0.995 m with the defaults, 0.975-0.992 m with the exact_projection preset)
+// far wall by then (0.995 m with the isph preset, 0.975-0.992 m with the default exact_projection)
 // and every particle is kept to 1 s. The walls rise to 2 m so that the run-up stays inside.
 class DamBreakOverAStep : public ::testing::TestWithParam<std::tuple<std::string, std::string>> {};
 

@@ -30,14 +30,16 @@ TEST(DepthLimit, HoldsTheStepOfAFineColumnAtRest) {
 // The Lee column at 2.5e5 particles (dx = 1.13 mm): at the 1 ms cap the bed rows are thrown
 // through the floor at the fifth step (336 particles lost, 466 m/s at the sixth); with the limit
 // (0.26 ms a step) the column collapses as it should. Twelve steps each, about 10 s in all.
+// Measured with the isph scheme (the paper's Laplacian): the default's exact projection holds
+// the bed rows even at the cap (0.44 m/s by the twelfth step), so it does not show the failure.
 TEST(DepthLimit, KeepsAFineDamBreakFromBlowingUp) {
   struct Outcome {
     double largest_speed = 0.0;
     long escaped = 0;
   };
   auto run = [](const std::string& depth_number) {
-    isph::Simulation sim(isph::read_case(
-        lee_case(), {"particles.spacing=0.00113137", "time.depth_number=" + depth_number}));
+    isph::Simulation sim(isph::read_case(lee_case(), {"scheme=isph", "particles.spacing=0.00113137",
+                                                      "time.depth_number=" + depth_number}));
     Outcome o;
     for (int n = 0; n < 12; ++n) {
       try {

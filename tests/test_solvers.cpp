@@ -378,13 +378,16 @@ TEST(SolverKeys, BadSolverRanksAreAnError) {
 TEST(SolverKeys, TwoSolverRanksGiveTheOneRankRun) {
   TempDir tmp;
   const fs::path file = fs::path(ISPH_SOURCE_DIR) / "cases" / "dambreak_lee2011.toml";
-  // (time, P) of each run; the adaptive time step may give the runs different step times.
+  // (time, P) of each run; the adaptive time step may give the runs different step times. To
+  // 0.5 s, just past the impact: the two runs solve each step to the same 1e-8 but with other
+  // preconditioners, and after the impact the flow amplifies that difference (with the default
+  // scheme P differs by 1.3e-5 of its peak to 0.5 s, 8.6e-4 by 0.55 s).
   std::vector<std::vector<std::pair<double, double>>> probe(2);
   for (int ranks : {1, 2}) {
     const fs::path out = tmp / ("out" + std::to_string(ranks));
     const CommandResult r = run_isph(
         {"run", file.string(), "--out", out.string(), "--no-snapshots", "--set",
-         "particles.spacing=0.02", "--set", "ppe.solver=hypre", "--set", "time.end=0.6", "--set",
+         "particles.spacing=0.02", "--set", "ppe.solver=hypre", "--set", "time.end=0.5", "--set",
          "ppe.tolerance=1e-8", "--set", "ppe.solver_ranks=" + std::to_string(ranks)},
         tmp.path());
     ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -459,7 +459,7 @@ CaseFile read_case_table(toml::table root, const std::string& path,
         t.choice("short_range_gradient", d.particles.short_range_gradient);
     t.finish();
   }
-  bool cfl_set = false, tolerance_set = false;
+  bool cfl_set = false, tolerance_set = false, share_set = false;
   {
     TableReader t = top.table("time");
     c.time.end = t.positive("end");
@@ -488,6 +488,7 @@ CaseFile read_case_table(toml::table root, const std::string& path,
     c.ppe.theta = t.in_range("theta", 0.0, 1.0, d.ppe.theta);
     c.ppe.theta_reference_cfl =
         t.in_range("theta_reference_cfl", 0.0, 1.0, d.ppe.theta_reference_cfl);
+    share_set = t.node("laplacian_share") != nullptr;  // else it follows the source (below)
     c.ppe.laplacian_share = t.in_range("laplacian_share", 0.0, 1.0, d.ppe.laplacian_share);
     c.ppe.wall_tangent = t.choice("wall_tangent", d.ppe.wall_tangent);
     c.ppe.wall_contact = t.choice("wall_contact", d.ppe.wall_contact);
@@ -523,6 +524,7 @@ CaseFile read_case_table(toml::table root, const std::string& path,
   }
   if (!cfl_set) c.time.cfl = default_cfl(c.ppe);
   if (!tolerance_set) c.ppe.tolerance = default_tolerance(c.ppe, c.time);
+  if (!share_set) c.ppe.laplacian_share = default_laplacian_share(c.scheme, c.ppe);
   {
     TableReader t = top.table("boundary");
     c.boundary.spacing_ratio = t.in_range("spacing_ratio", 0.2, 2.0, d.boundary.spacing_ratio);
