@@ -169,18 +169,14 @@ void blend_exact_projection(const PpeAssemblyInput& in, PpeSystem& sys) {
   for (int i = 0; i < n; ++i)
     outer[static_cast<std::size_t>(i) + 1] =
         outer[static_cast<std::size_t>(i)] + row_nnz[static_cast<std::size_t>(i)];
-  std::vector<int> inner;
-  std::vector<double> value;
-  inner.reserve(static_cast<std::size_t>(outer.back()));
-  value.reserve(inner.capacity());
-  for (std::size_t b = 0; b < block_inner.size(); ++b) {  // static blocks: in row order
-    inner.insert(inner.end(), block_inner[b].begin(), block_inner[b].end());
-    value.insert(value.end(), block_value[b].begin(), block_value[b].end());
-  }
-  A.resizeNonZeros(static_cast<Eigen::Index>(inner.size()));
+  A.resizeNonZeros(static_cast<Eigen::Index>(outer.back()));
   std::copy(outer.begin(), outer.end(), A.outerIndexPtr());
-  std::copy(inner.begin(), inner.end(), A.innerIndexPtr());
-  std::copy(value.begin(), value.end(), A.valuePtr());
+  int* inner = A.innerIndexPtr();
+  double* value = A.valuePtr();
+  for (std::size_t b = 0; b < block_inner.size(); ++b) {  // static blocks: in row order
+    inner = std::copy(block_inner[b].begin(), block_inner[b].end(), inner);
+    value = std::copy(block_value[b].begin(), block_value[b].end(), value);
+  }
 }
 
 }  // namespace isph
