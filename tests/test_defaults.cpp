@@ -50,6 +50,7 @@ TEST(SchemePresets, ResolveAsDocumented) {
   EXPECT_EQ(d.ppe.laplacian_share, 0.02);
   EXPECT_EQ(d.ppe.wall_tangent, isph::WallTangent::fluid);
   EXPECT_EQ(d.ppe.wall_contact, isph::WallContact::approach);
+  EXPECT_EQ(d.ppe.wall_compression_weight, 0.03);  // the mixed source's theta
   EXPECT_EQ(d.stabilisation.shifting, isph::Shifting::lind2012);
   EXPECT_TRUE(d.stabilisation.clamp_negative_pressure);
   EXPECT_EQ(d.ppe.solver, isph::PpeSolver::automatic);
@@ -60,6 +61,7 @@ TEST(SchemePresets, ResolveAsDocumented) {
 
   const isph::Case p = isph::read_case(file, {"scheme=paper"});
   EXPECT_FALSE(p.stabilisation.wall_guard);
+  EXPECT_EQ(p.ppe.wall_compression_weight, 0.0);
   EXPECT_EQ(p.stabilisation.shifting, isph::Shifting::none);
   EXPECT_FALSE(p.stabilisation.clamp_negative_pressure);
   EXPECT_EQ(p.ppe.free_surface_criterion, isph::SurfaceCriterion::density);
@@ -93,6 +95,7 @@ TEST(SchemePresets, ResolveAsDocumented) {
   EXPECT_EQ(g.ppe.laplacian_share, 1.0);
   EXPECT_EQ(g.ppe.wall_tangent, isph::WallTangent::wall);
   EXPECT_EQ(g.ppe.wall_contact, isph::WallContact::criterion);
+  EXPECT_EQ(g.ppe.wall_compression_weight, 0.0);
   EXPECT_EQ(g.ppe.theta_reference_cfl, d.ppe.theta_reference_cfl);
   EXPECT_EQ(g.time.cfl, d.time.cfl);
 
@@ -183,10 +186,10 @@ int behind_a_wall_line(const isph::Simulation& sim) {
 }
 
 // When the fluid is checked for particles behind a wall line.
-enum class Behind { at_the_end, after_every_step, never };
+enum class Behind { at_the_end, after_every_step };
 
-// Runs the case to its end and checks that no particle was lost and (when asked) none is behind
-// a wall line.
+// Runs the case to its end and checks that no particle was lost and none is behind a wall line
+// (at the end, or after every step).
 void expect_every_particle_kept(const isph::Case& c, Behind check = Behind::at_the_end) {
   isph::Simulation sim(c);
   while (sim.time() < c.time.end * (1 - 1e-12)) {
@@ -196,9 +199,7 @@ void expect_every_particle_kept(const isph::Case& c, Behind check = Behind::at_t
     }
   }
   EXPECT_EQ(sim.diagnostics().escaped, 0);
-  if (check != Behind::never) {
-    EXPECT_EQ(behind_a_wall_line(sim), 0);
-  }
+  EXPECT_EQ(behind_a_wall_line(sim), 0);
 }
 
 // Without the wall guard, Eq. 19's operator loses 1 (density), 1 (divergence) and 7 (mixed)
@@ -218,16 +219,16 @@ TEST_P(SchemaOnlyDamBreak, ExactProjectionKeepsEveryParticleWithoutTheGuard) {
 }
 
 // The default scheme (exact_projection): the fluid's tangent and wall contact as well, checked
-// after every step for the density and mixed sources. The divergence source keeps every particle
-// too, but not in front of the bed line: in this case particles running along the bed at 1.5 m/s,
-// compressed to 1.06-1.14 rho0 but at a pressure the solve gives negative (clamped to 0), sink up
-// to 0.26 dx behind it from t = 0.9 s (§8; one is 0.1 dx behind at the end). A source that does not
-// see the density does not stop that drift, so only its escapes are checked.
+// after every step. Without the wall rows' compression weight (ppe.wall_compression_weight = 0)
+// the divergence source's particles running along the bed at 1.5 m/s, compressed to
+// 1.06-1.14 rho0 but at a pressure the solve gives negative (clamped to 0), sink behind the bed
+// line from t = 0.9 s (up to 0.26 dx): a source that does not see the density does not stop
+// that drift unless the wall rows do (§8).
 TEST_P(SchemaOnlyDamBreak, DefaultsKeepEveryParticleInFrontOfTheWalls) {
   TempDir dir;
   expect_every_particle_kept(
       isph::read_case(schema_only_dam_break(dir), {"ppe.source_term=" + GetParam()}),
-      GetParam() == "divergence" ? Behind::never : Behind::after_every_step);
+      Behind::after_every_step);
 }
 
 INSTANTIATE_TEST_SUITE_P(SourceTerms, SchemaOnlyDamBreak,

@@ -185,6 +185,21 @@ TEST(WallContactSource, PushesBackOnConvergenceAndCompressionOnly) {
   EXPECT_LT(isph::ppe_source(1.0, rho0, 1010.0, 0.0, dt), 0.0);
 }
 
+// A wall row's compression term (ppe.wall_compression_weight): a compression of its support at
+// the weight the source term lacks, never a deficit (the dry part of a wall particle's support).
+TEST(WallCompressionSource, CountsACompressionAtTheWeightTheSourceTermLacks) {
+  const double rho0 = 1000, dt = 1e-3;
+  EXPECT_DOUBLE_EQ(isph::wall_compression_source(0.03, 0.0, rho0, 1010.0, dt),
+                   -0.03 * 10.0 / (rho0 * dt * dt));
+  EXPECT_DOUBLE_EQ(isph::wall_compression_source(0.03, 0.01, rho0, 1010.0, dt),
+                   -0.02 * 10.0 / (rho0 * dt * dt));
+  EXPECT_EQ(isph::wall_compression_source(0.03, 0.0, rho0, 990.0, dt), 0.0);
+  EXPECT_EQ(isph::wall_compression_source(0.03, 0.03, rho0, 1010.0, dt), 0.0);
+  EXPECT_EQ(isph::wall_compression_source(0.03, 1.0, rho0, 1010.0, dt), 0.0);
+  // It pushes back, as the density term of a fluid row does.
+  EXPECT_LT(isph::wall_compression_source(0.03, 0.0, rho0, 1010.0, dt), 0.0);
+}
+
 // The exact projection's rows (ppe/exact_projection.cpp) are built a block of rows per thread:
 // the matrix, and so the run, are bitwise the same at any thread count.
 TEST(SimulationStages, ExactRowsAreTheSameAtAnyThreadCount) {

@@ -104,6 +104,11 @@ struct PpeParams {
   // source and the exact projection's rows; corner particles keep the wall's velocity).
   WallTangent wall_tangent = WallTangent::wall;
   WallContact wall_contact = WallContact::criterion;
+  // A wall row counts a compression of its support (rho* > rho0) with at least this weight,
+  // whatever the source term's own density weight: fluid that has drifted too close to a wall
+  // is pushed back even by the divergence source, which does not see the density
+  // (docs/numerics.md §8). 0: the source term's weight alone.
+  double wall_compression_weight = 0.0;
 
   // The free-surface criterion in force: "auto" is the density criterion where the density
   // part of the source dominates (theta >= 0.2: density, and mixed with a large theta), the

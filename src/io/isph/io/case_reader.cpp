@@ -492,6 +492,8 @@ CaseFile read_case_table(toml::table root, const std::string& path,
     c.ppe.laplacian_share = t.in_range("laplacian_share", 0.0, 1.0, d.ppe.laplacian_share);
     c.ppe.wall_tangent = t.choice("wall_tangent", d.ppe.wall_tangent);
     c.ppe.wall_contact = t.choice("wall_contact", d.ppe.wall_contact);
+    c.ppe.wall_compression_weight =
+        t.in_range("wall_compression_weight", 0.0, 1.0, d.ppe.wall_compression_weight);
     c.ppe.free_surface_criterion = t.choice("free_surface_criterion", d.ppe.free_surface_criterion);
     c.ppe.free_surface_threshold =
         t.in_range("free_surface_threshold", 0.5, 1.0, d.ppe.free_surface_threshold);
@@ -914,7 +916,8 @@ toml::table case_to_table(const CaseFile& c, bool resolved_paths) {
                        {"eta_over_h", c.ppe.eta_over_h},
                        {"laplacian_share", c.ppe.laplacian_share},
                        {"wall_tangent", name_of(c.ppe.wall_tangent)},
-                       {"wall_contact", name_of(c.ppe.wall_contact)}});
+                       {"wall_contact", name_of(c.ppe.wall_contact)},
+                       {"wall_compression_weight", c.ppe.wall_compression_weight}});
   t.insert("boundary", toml::table{{"dummy_layers", c.boundary.dummy_layers},
                                    {"spacing_ratio", c.boundary.spacing_ratio},
                                    {"wall_offset", c.boundary.wall_offset},

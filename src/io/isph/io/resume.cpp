@@ -44,7 +44,9 @@ bool may_change(const std::string& key) { return key == "time.end" || key == "ti
 // prints it) that does what the older build did: a checkpoint without the key resumes when the
 // case now resolves to that value.
 constexpr std::pair<std::string_view, std::string_view> kAddedKeys[] = {
-    {"particles.short_range_gradient", "'kernel'"}, {"ppe.wall_contact", "'criterion'"}};
+    {"particles.short_range_gradient", "'kernel'"},
+    {"ppe.wall_contact", "'criterion'"},
+    {"ppe.wall_compression_weight", "0.0"}};
 
 bool as_before_the_key(const std::string& key, const std::string& now) {
   return std::ranges::any_of(kAddedKeys,

@@ -101,6 +101,7 @@ inline Case scheme_defaults(Scheme scheme) {
       c.ppe.laplacian_share = default_laplacian_share(scheme, c.ppe);
       c.ppe.wall_tangent = WallTangent::fluid;
       c.ppe.wall_contact = WallContact::approach;
+      c.ppe.wall_compression_weight = 0.03;
     }
   } else {
     c.ppe.free_surface_criterion = SurfaceCriterion::density;

@@ -33,6 +33,16 @@ inline double wall_contact_source(double theta, double rest_density, double dens
   return -theta * excess / (rest_density * dt * dt) + divergence_star / dt;
 }
 
+// What a wall row adds to ppe_source when ppe.wall_compression_weight exceeds the source term's
+// density weight theta: the compression of its support, rho* > rho0, at the difference of the
+// two weights (a deficit of a wall particle's rho* is mostly its dry support, not counted).
+inline double wall_compression_source(double wall_weight, double theta, double rest_density,
+                                      double density_star, double dt) {
+  const double extra = wall_weight - theta;
+  if (extra <= 0.0 || density_star <= rest_density) return 0.0;
+  return -extra * (density_star - rest_density) / (rest_density * dt * dt);
+}
+
 struct PpeSystem {
   // Rows: -(Eq. 19 operator), positive diagonal. Each row holds its diagonal first, then its
   // other entries by column (hypre's layout; see rows_by_column for Eigen's).

@@ -156,11 +156,14 @@ void Simulation::ensure_neighbours() {
 void Simulation::begin_step(double dt) {
   state_.dt = dt;
   // theta scales with the step against the reference CFL number's step, at the velocities of
-  // the step's start as time_step()'s (a fixed time.dt is its own reference).
+  // the step's start as time_step()'s (a fixed time.dt is its own reference), and so does the
+  // wall rows' compression weight, under every source term.
   const PpeParams& ppe = case_.ppe;
-  state_.density_weight = ppe.scales_theta() && case_.time.dt <= 0.0
-                              ? ppe.density_weight(dt, step_at_cfl(ppe.theta_reference_cfl))
-                              : ppe.density_weight();
+  const bool scales = ppe.theta_reference_cfl > 0.0 && case_.time.dt <= 0.0;
+  const double dt_ref = scales ? step_at_cfl(ppe.theta_reference_cfl) : dt;
+  state_.density_weight =
+      ppe.scales_theta() && scales ? ppe.density_weight(dt, dt_ref) : ppe.density_weight();
+  state_.wall_compression_weight = std::min(1.0, ppe.wall_compression_weight * (dt / dt_ref));
   density_weight_sum_ += state_.density_weight;
   ++density_weight_steps_;
   std::copy(p_.position.begin(), p_.position.end(), state_.r_old.begin());
@@ -292,6 +295,10 @@ void Simulation::pressure_source() {
   const double rho0 = case_.fluid.rest_density;
   for (std::size_t a = 0; a < p_.n_rows(); ++a)
     s.source[a] = ppe_source(theta, rho0, p_.density[a], s.divergence[a], s.dt);
+  // Wall rows count a compression of their support with at least the wall weight (§8).
+  const double wall_weight = s.wall_compression_weight;
+  for (std::size_t a = p_.first_wall(); a < p_.n_rows(); ++a)
+    s.source[a] += wall_compression_source(wall_weight, theta, rho0, p_.density[a], s.dt);
   // Wall contact: a wall particle on the free surface that fluid converges on (div u* < 0 in
   // its row, and a fluid neighbour) becomes an unknown, so that the projection stops the fluid
   // at the wall even when the fluid arriving is itself on the free surface (a jet's tip, a surge
@@ -300,7 +307,8 @@ void Simulation::pressure_source() {
     for (std::size_t a = p_.first_wall(); a < p_.n_rows(); ++a)
       if (p_.active[a] && p_.free_surface[a] && s.divergence[a] < 0.0 && has_fluid_neighbour(a)) {
         p_.free_surface[a] = 0;
-        s.source[a] = wall_contact_source(theta, rho0, p_.density[a], s.divergence[a], s.dt);
+        s.source[a] = wall_contact_source(std::max(theta, wall_weight), rho0, p_.density[a],
+                                          s.divergence[a], s.dt);
       }
 }
 

@@ -64,13 +64,14 @@ struct StageTimes {
 // What one step carries from stage to stage (Eqs. 3-8). Sized once for all particles.
 struct StepState {
   double dt = 0.0;
-  double density_weight = 0.0;          // theta of Eq. 14 in this step (§5)
-  std::vector<Vec2> r_old, u_old;       // r_t and u_t, to restart Eq. 8 from and to restore
-  std::vector<Vec2> u_star;             // u* (Eq. 4); zero on wall and dummy particles
-  std::vector<Vec2> acceleration;       // the viscous term (Eq. 20), then (1/rho) grad p (Eq. 17)
-  std::vector<double> divergence;       // position divergence (§4), then div u* (Eq. 18)
-  std::vector<double> source;           // the PPE right-hand side (Eq. 14), per row particle
-  std::vector<Vec2> wall_tangent_load;  // ppe.wall_tangent = "fluid" only (ppe/wall_tangent.hpp)
+  double density_weight = 0.0;           // theta of Eq. 14 in this step (§5)
+  double wall_compression_weight = 0.0;  // of the wall rows in this step (§8)
+  std::vector<Vec2> r_old, u_old;        // r_t and u_t, to restart Eq. 8 from and to restore
+  std::vector<Vec2> u_star;              // u* (Eq. 4); zero on wall and dummy particles
+  std::vector<Vec2> acceleration;        // the viscous term (Eq. 20), then (1/rho) grad p (Eq. 17)
+  std::vector<double> divergence;        // position divergence (§4), then div u* (Eq. 18)
+  std::vector<double> source;            // the PPE right-hand side (Eq. 14), per row particle
+  std::vector<Vec2> wall_tangent_load;   // ppe.wall_tangent = "fluid" only (ppe/wall_tangent.hpp)
   // The kernel pairs at the positions they were built at: r* (density_and_free_surface) or
   // r_{t+1} (pairs_and_density_at_new_positions, which the next predict() uses).
   KernelPairs pairs;
