@@ -111,9 +111,9 @@ const std::vector<std::string> kStillWater = {"particles.spacing=0.05", "time.en
                                               "time.checkpoint_interval=0.02",
                                               "time.output_interval=0.1"};
 
-// A checkpoint saved before particles.short_range_gradient (or ppe.wall_contact) existed resumes
-// when the case asks for what the older build did ("kernel", "criterion"), and only then; any
-// other new key is a change.
+// A checkpoint saved before particles.short_range_gradient (or ppe.wall_contact, or
+// ppe.wall_compression_weight) existed resumes when the case asks for what the older build did
+// ("kernel", "criterion", 0), and only then; any other new key is a change.
 TEST(Resume, AKeyAddedSinceTheCheckpointCountsAtItsOldBehaviour) {
   const toml::table was{{"particles", toml::table{{"spacing", 0.01}}}};
   auto now = [](const char* key, const char* value) {
@@ -132,6 +132,13 @@ TEST(Resume, AKeyAddedSinceTheCheckpointCountsAtItsOldBehaviour) {
   };
   EXPECT_TRUE(isph::changed_keys(ppe_was, ppe_now("criterion")).empty());
   EXPECT_EQ(isph::changed_keys(ppe_was, ppe_now("approach")).size(), 1u);
+
+  // ppe.wall_compression_weight, added later still, resumes at 0 only.
+  auto weight_now = [](double value) {
+    return toml::table{{"ppe", toml::table{{"theta", 0.03}, {"wall_compression_weight", value}}}};
+  };
+  EXPECT_TRUE(isph::changed_keys(ppe_was, weight_now(0.0)).empty());
+  EXPECT_EQ(isph::changed_keys(ppe_was, weight_now(0.03)).size(), 1u);
 }
 
 TEST(Resume, KilledThreeTimesGivesTheCsvOfAWholeRun) {
