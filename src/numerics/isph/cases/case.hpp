@@ -75,12 +75,13 @@ inline double default_laplacian_share(Scheme scheme, const PpeParams& ppe) {
 // - "exact_projection" (the default): the best configuration measured whose walls hold by
 //   themselves (docs/numerics.md §8, "Walls that hold without the guard"): the exact
 //   projection with 2 % of Eq. 19 (10 % for the density source; default_laplacian_share()),
-//   the wall rows' tangent the fluid's and wall contact
-//   (docs/numerics.md §5), Lind et al. (2012) shifting, negative pressures clamped to zero, the
-//   linear solver chosen by size (ppe.solver = "auto"), and for the mixed source a theta that
-//   scales with the step (theta_reference_cfl 0.2), with which the case reader's CFL number
-//   is 0.3. It keeps every particle of the cases measured (Lee, Colagrossi, Robertson, the
-//   hydrostatic tank, schema-only dam breaks, all three source terms).
+//   the wall rows' tangent the fluid's, wall contact and wall rows that count a compression
+//   with at least the mixed source's theta (docs/numerics.md §5), Lind et al. (2012) shifting,
+//   negative pressures clamped to zero, the linear solver chosen by size (ppe.solver = "auto"),
+//   and for the mixed source a theta that scales with the step (theta_reference_cfl 0.2), with
+//   which the case reader's CFL number is 0.3. It keeps every particle of the cases measured
+//   (Lee, Colagrossi, Robertson, the hydrostatic tank, schema-only dam breaks, all three source
+//   terms).
 // - "isph": the same stabilisers with the paper's operator (Eq. 19 alone) and the wall guard
 //   instead of the exact projection: about a third of the cost of a step and impact pressures
 //   a little closer to Buchner's (docs/results/colagrossi), but without the guard its walls let
@@ -101,7 +102,7 @@ inline Case scheme_defaults(Scheme scheme) {
       c.ppe.laplacian_share = default_laplacian_share(scheme, c.ppe);
       c.ppe.wall_tangent = WallTangent::fluid;
       c.ppe.wall_contact = WallContact::approach;
-      c.ppe.wall_compression_weight = 0.03;
+      c.ppe.wall_compression_weight = PpeParams{}.theta;  // changes divergence alone
     }
   } else {
     c.ppe.free_surface_criterion = SurfaceCriterion::density;
