@@ -223,12 +223,38 @@ TEST_P(SchemaOnlyDamBreak, ExactProjectionKeepsEveryParticleWithoutTheGuard) {
 // the divergence source's particles running along the bed at 1.5 m/s, compressed to
 // 1.06-1.14 rho0 but at a pressure the solve gives negative (clamped to 0), sink behind the bed
 // line from t = 0.9 s (up to 0.26 dx): a source that does not see the density does not stop
-// that drift unless the wall rows do (§8).
+// that drift unless the wall rows do (§8). With the weight its closest particle stays
+// 0.04-0.14 dx in front in this run and four with the step scaled by 0.996-1.004.
 TEST_P(SchemaOnlyDamBreak, DefaultsKeepEveryParticleInFrontOfTheWalls) {
   TempDir dir;
   expect_every_particle_kept(
       isph::read_case(schema_only_dam_break(dir), {"ppe.source_term=" + GetParam()}),
       Behind::after_every_step);
+}
+
+// The default's wall compression weight is the mixed source's default theta, so mixed and
+// density runs are bitwise those without it; the divergence source's are not (its wall rows
+// count the compression of the column pressing on the bed from the first steps).
+TEST(WallCompressionWeight, LeavesMixedAndDensityAsTheyWere) {
+  TempDir dir;
+  const std::string file = schema_only_dam_break(dir);
+  for (const std::string source : {"mixed", "density", "divergence"}) {
+    SCOPED_TRACE(source);
+    isph::Simulation with(isph::read_case(file, {"ppe.source_term=" + source}));
+    isph::Simulation without(
+        isph::read_case(file, {"ppe.source_term=" + source, "ppe.wall_compression_weight=0"}));
+    for (int n = 0; n < 100; ++n) {
+      with.step();
+      without.step();
+    }
+    const auto& a = with.particles().pressure;
+    const auto& b = without.particles().pressure;
+    if (source == "divergence") {
+      EXPECT_NE(a, b);
+    } else {
+      EXPECT_EQ(a, b);
+    }
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(SourceTerms, SchemaOnlyDamBreak,

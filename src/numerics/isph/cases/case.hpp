@@ -102,7 +102,8 @@ inline Case scheme_defaults(Scheme scheme) {
       c.ppe.laplacian_share = default_laplacian_share(scheme, c.ppe);
       c.ppe.wall_tangent = WallTangent::fluid;
       c.ppe.wall_contact = WallContact::approach;
-      c.ppe.wall_compression_weight = PpeParams{}.theta;  // changes divergence alone
+      // Mixed's default theta: mixed at that theta and density are left as they were.
+      c.ppe.wall_compression_weight = PpeParams{}.theta;
     }
   } else {
     c.ppe.free_surface_criterion = SurfaceCriterion::density;
