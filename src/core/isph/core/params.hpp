@@ -138,9 +138,14 @@ struct PpeParams {
     }
     return theta;
   }
+  // A weight meant for the step theta_reference_cfl gives (dt_ref), for a step of dt: the
+  // weight times dt / dt_ref, at most 1 (theta, and wall_compression_weight under every source).
+  static double at_step(double weight, double dt, double dt_ref) {
+    return std::min(1.0, weight * (dt / dt_ref));
+  }
   // The weight of a step of dt where theta_reference_cfl would give dt_ref.
   double density_weight(double dt, double dt_ref) const {
-    return scales_theta() ? std::min(1.0, theta * (dt / dt_ref)) : density_weight();
+    return scales_theta() ? at_step(theta, dt, dt_ref) : density_weight();
   }
 };
 

@@ -157,13 +157,14 @@ void Simulation::begin_step(double dt) {
   state_.dt = dt;
   // theta scales with the step against the reference CFL number's step, at the velocities of
   // the step's start as time_step()'s (a fixed time.dt is its own reference), and so does the
-  // wall rows' compression weight, under every source term.
+  // wall rows' compression weight, under every source term. The reference step is a pass over
+  // the particles, taken only when a weight scales.
   const PpeParams& ppe = case_.ppe;
-  const bool scales = ppe.theta_reference_cfl > 0.0 && case_.time.dt <= 0.0;
+  const bool scales = case_.time.dt <= 0.0 && ppe.theta_reference_cfl > 0.0 &&
+                      (ppe.scales_theta() || ppe.wall_compression_weight > 0.0);
   const double dt_ref = scales ? step_at_cfl(ppe.theta_reference_cfl) : dt;
-  state_.density_weight =
-      ppe.scales_theta() && scales ? ppe.density_weight(dt, dt_ref) : ppe.density_weight();
-  state_.wall_compression_weight = std::min(1.0, ppe.wall_compression_weight * (dt / dt_ref));
+  state_.density_weight = scales ? ppe.density_weight(dt, dt_ref) : ppe.density_weight();
+  state_.wall_compression_weight = PpeParams::at_step(ppe.wall_compression_weight, dt, dt_ref);
   density_weight_sum_ += state_.density_weight;
   ++density_weight_steps_;
   std::copy(p_.position.begin(), p_.position.end(), state_.r_old.begin());
